@@ -1,0 +1,46 @@
+"""Warp kernels of warp-mps: one module per stage of the MPS step (paper Fig. 4), kernels only.
+
+Every module disables adjoint generation: nothing here is differentiated, and compiles are
+about twice as fast without it.
+"""
+
+from .constants import DUMMY, FLUID, WALL, MPSConstants
+from .correction import apply_pressure_gradient
+from .density import compute_number_density, detect_free_surface
+from .diagnostics import reduce_step_health
+from .explicit import apply_viscosity_and_gravity
+from .neighbors import build_neighbor_list
+from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
+from .pcg import compute_alpha, compute_beta, init_scalars, residual, start_iteration, update_direction, update_solution
+from .pressure import assemble_pressure_system, clamp_negative_pressure, initial_pressure_guess, multiply_pressure_matrix
+from .weight import divergence_pair, gradient_pair, weight
+
+__all__ = [
+    "DUMMY",
+    "FLUID",
+    "WALL",
+    "MPSConstants",
+    "apply_pressure_gradient",
+    "apply_viscosity_and_gravity",
+    "assemble_pressure_system",
+    "build_neighbor_list",
+    "clamp_negative_pressure",
+    "compute_alpha",
+    "compute_beta",
+    "compute_number_density",
+    "detect_free_surface",
+    "divergence_pair",
+    "evaluate_divergence",
+    "evaluate_gradient",
+    "evaluate_laplacian",
+    "gradient_pair",
+    "init_scalars",
+    "initial_pressure_guess",
+    "multiply_pressure_matrix",
+    "reduce_step_health",
+    "residual",
+    "start_iteration",
+    "update_direction",
+    "update_solution",
+    "weight",
+]

@@ -1,0 +1,56 @@
+"""Correction stage: the pressure gradient (eq. 6) updates velocity and position (paper 2.4, Fig. 4)."""
+
+import warp as wp
+
+from .constants import DUMMY, FLUID, MPSConstants
+from .weight import gradient_pair, weight
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.kernel
+def apply_pressure_gradient(
+    c: MPSConstants,
+    positions_star: wp.array[wp.vec3],
+    velocities_star: wp.array[wp.vec3],
+    pressure: wp.array[float],
+    kinds: wp.array[wp.int8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    dt: float,
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
+):
+    """u' = -dt/rho <grad P> (eq. 6, r_e = radius_gradient), u = u* + u', r = r* + dt u' for fluid.
+
+    Dummy particles carry no pressure (they are not solved) and are left out of the sum. With
+    c.minimum_pressure_gradient, P_i is replaced by the smallest P among i and its neighbours (the
+    MPS textbook's stabilised gradient); the paper's eq. 6 uses P_i itself.
+    """
+    i = wp.tid()
+    xi = positions_star[i]
+    vi = velocities_star[i]
+    if kinds[i] != FLUID:
+        positions[i] = xi
+        velocities[i] = vi
+        return
+    count = neighbor_counts[i]
+    re = c.radius_gradient
+    p_i = pressure[i]
+    if c.minimum_pressure_gradient != 0:
+        for k in range(count):
+            j = neighbors[i, k]
+            if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
+                p_i = wp.min(p_i, pressure[j])
+    grad = wp.vec3(0.0)
+    for k in range(count):
+        j = neighbors[i, k]
+        if kinds[j] != DUMMY:
+            r_ij = positions_star[j] - xi
+            w = weight(wp.length(r_ij), re)
+            if w > 0.0:
+                grad += gradient_pair(p_i, pressure[j], r_ij, w)
+    grad = grad * (float(c.dim) / c.n0_gradient)
+    du = grad * (-dt / c.density)
+    velocities[i] = vi + du
+    positions[i] = xi + du * dt

@@ -1,0 +1,51 @@
+"""Explicit stage: viscosity (Laplacian model, eq. 8) and gravity, the momentum equation (eq. 2) without
+the pressure term; the first half of the semi-implicit algorithm (paper 2.4, Fig. 4)."""
+
+import warp as wp
+
+from .constants import FLUID, MPSConstants
+from .weight import weight
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.kernel
+def apply_viscosity_and_gravity(
+    c: MPSConstants,
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    dt: float,
+    positions_star: wp.array[wp.vec3],
+    velocities_star: wp.array[wp.vec3],
+):
+    """u* = u + dt (nu <lap u> + g), r* = r + dt u* for fluid particles (eq. 2 explicit terms, eq. 8).
+
+    Non-slip walls (paper 2.5): a wall or dummy neighbour j of fluid particle i takes the velocity
+    2 u_j - u_i, the fluid velocity mirrored about the wall's (-u_i for a fixed wall).
+    """
+    i = wp.tid()
+    xi = positions[i]
+    vi = velocities[i]
+    if kinds[i] != FLUID:
+        positions_star[i] = xi
+        velocities_star[i] = vi
+        return
+    acc = c.gravity
+    if c.viscosity_enabled != 0:
+        lap = wp.vec3(0.0)
+        for k in range(neighbor_counts[i]):
+            j = neighbors[i, k]
+            w = weight(wp.length(positions[j] - xi), c.radius_laplacian)
+            if w > 0.0:
+                vj = velocities[j]
+                if kinds[j] != FLUID:
+                    vj = 2.0 * vj - vi
+                lap += (vj - vi) * w
+        coef = 2.0 * float(c.dim) / (c.lambda_laplacian * c.n0_laplacian)
+        acc += lap * (c.kinematic_viscosity * coef)
+    v_star = vi + acc * dt
+    velocities_star[i] = v_star
+    positions_star[i] = xi + v_star * dt

@@ -1,0 +1,118 @@
+"""Jacobi-preconditioned conjugate gradients (Hestenes & Stiefel; Saad, Iterative Methods, alg. 9.1),
+as vector kernels whose scalars live on the device so the loop needs no host synchronisation.
+
+scalars: [0] r.z, [1] r.r, [2] b.b, [3] alpha, [4] beta, [5] tol^2;
+dots (filled by wp.utils.array_inner): [0] p.q, [1] r.z new, [2] r.r new, [3] b.b;
+status (int): [0] done, [1] iterations, [2] max iterations.
+"""
+
+import warp as wp
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.kernel
+def start_iteration(
+    r: wp.array[float],
+    inv_diagonal: wp.array[float],
+    z: wp.array[float],
+    p: wp.array[float],
+):
+    """z = M^-1 r, p = z."""
+    i = wp.tid()
+    zi = inv_diagonal[i] * r[i]
+    z[i] = zi
+    p[i] = zi
+
+
+@wp.kernel
+def residual(b: wp.array[float], ax: wp.array[float], r: wp.array[float]):
+    """r = b - A x."""
+    i = wp.tid()
+    r[i] = b[i] - ax[i]
+
+
+@wp.kernel
+def init_scalars(
+    dots: wp.array[float],
+    tolerance: float,
+    max_iterations: int,
+    scalars: wp.array[float],
+    status: wp.array[wp.int32],
+):
+    """Store r.z, r.r, b.b; done at once if the warm start already meets the tolerance."""
+    scalars[0] = dots[1]
+    scalars[1] = dots[2]
+    scalars[2] = dots[3]
+    scalars[5] = tolerance * tolerance
+    status[1] = 0
+    status[2] = max_iterations
+    done = int(0)
+    if dots[2] <= scalars[5] * dots[3] or max_iterations <= 0:
+        done = 1
+    status[0] = done
+
+
+@wp.kernel
+def compute_alpha(dots: wp.array[float], scalars: wp.array[float], status: wp.array[wp.int32]):
+    """alpha = r.z / p.q."""
+    if status[0] != 0:
+        return
+    pq = dots[0]
+    alpha = float(0.0)
+    if pq > 0.0:
+        alpha = scalars[0] / pq
+    scalars[3] = alpha
+
+
+@wp.kernel
+def update_solution(
+    scalars: wp.array[float],
+    status: wp.array[wp.int32],
+    p: wp.array[float],
+    q: wp.array[float],
+    inv_diagonal: wp.array[float],
+    x: wp.array[float],
+    r: wp.array[float],
+    z: wp.array[float],
+):
+    """x += alpha p, r -= alpha q, z = M^-1 r."""
+    if status[0] != 0:
+        return
+    i = wp.tid()
+    alpha = scalars[3]
+    x[i] = x[i] + alpha * p[i]
+    ri = r[i] - alpha * q[i]
+    r[i] = ri
+    z[i] = inv_diagonal[i] * ri
+
+
+@wp.kernel
+def compute_beta(dots: wp.array[float], scalars: wp.array[float], status: wp.array[wp.int32]):
+    """Count the iteration, test ||r|| <= tol ||b|| and the cap, beta = r.z new / r.z."""
+    if status[0] != 0:
+        return
+    status[1] = status[1] + 1
+    rz_new = dots[1]
+    scalars[1] = dots[2]
+    beta = float(0.0)
+    if scalars[0] != 0.0:
+        beta = rz_new / scalars[0]
+    scalars[4] = beta
+    scalars[0] = rz_new
+    if dots[2] <= scalars[5] * scalars[2] or status[1] >= status[2]:
+        status[0] = 1
+
+
+@wp.kernel
+def update_direction(
+    scalars: wp.array[float],
+    status: wp.array[wp.int32],
+    z: wp.array[float],
+    p: wp.array[float],
+):
+    """p = z + beta p."""
+    if status[0] != 0:
+        return
+    i = wp.tid()
+    p[i] = z[i] + scalars[4] * p[i]

@@ -1,0 +1,111 @@
+"""Pressure Poisson equation (eq. 10) assembled with the Laplacian model (eq. 8), and its mat-vec.
+
+Rows are all particles; a row that is not an unknown (dummy, or free surface with P = 0, eq. 11)
+is the identity with a zero right-hand side, so the system keeps a fixed shape every step.
+For an unknown i, eq. 10 times -1 gives the symmetric positive (semi-)definite row
+    A_ii = coef sum_j w_ij (+ compressibility rho / dt^2),  A_ij = -coef w_ij,  b_i = rho/dt^2 (n*_i - n0)/n0,
+coef = 2d / (lambda n0), the sum over fluid and wall neighbours (dummies are not solved, paper 2.5);
+a free-surface neighbour adds to A_ii only, its P_j = 0 being known.
+"""
+
+import warp as wp
+
+from .constants import DUMMY, MPSConstants
+from .weight import weight
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.func
+def is_unknown(kind: wp.int8, free_surface: wp.uint8):
+    return kind != DUMMY and free_surface == wp.uint8(0)
+
+
+@wp.kernel
+def assemble_pressure_system(
+    c: MPSConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    number_density: wp.array[float],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    inv_dt2: float,
+    off_diagonal: wp.array2d[float],
+    diagonal: wp.array[float],
+    inv_diagonal: wp.array[float],
+    rhs: wp.array[float],
+):
+    """Fill row i of eq. 10 (see the module docstring) and the Jacobi preconditioner 1 / A_ii."""
+    i = wp.tid()
+    count = neighbor_counts[i]
+    if not is_unknown(kinds[i], free_surface[i]):
+        for k in range(count):
+            off_diagonal[i, k] = 0.0
+        diagonal[i] = 1.0
+        inv_diagonal[i] = 1.0
+        rhs[i] = 0.0
+        return
+    xi = positions[i]
+    coef = 2.0 * float(c.dim) / (c.lambda_laplacian * c.n0_laplacian)
+    a_ii = float(0.0)
+    for k in range(count):
+        j = neighbors[i, k]
+        a_ij = float(0.0)
+        if kinds[j] != DUMMY:
+            a = coef * weight(wp.length(positions[j] - xi), c.radius_laplacian)
+            a_ii += a
+            if free_surface[j] == wp.uint8(0):
+                a_ij = -a
+        off_diagonal[i, k] = a_ij
+    a_ii += c.compressibility * c.density * inv_dt2
+    if a_ii <= 0.0:  # no solved neighbour at all: keep the row regular, P = 0
+        a_ii = 1.0
+        rhs[i] = 0.0
+    else:
+        n0 = c.n0_number_density
+        rhs[i] = c.relaxation * c.density * inv_dt2 * (number_density[i] - n0) / n0
+    diagonal[i] = a_ii
+    inv_diagonal[i] = 1.0 / a_ii
+
+
+@wp.kernel
+def multiply_pressure_matrix(
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    off_diagonal: wp.array2d[float],
+    diagonal: wp.array[float],
+    x: wp.array[float],
+    done: wp.array[wp.int32],
+    y: wp.array[float],
+):
+    """y = A x over the stored neighbour list; a no-op once the CG has converged (done[0] != 0)."""
+    if done[0] != 0:
+        return
+    i = wp.tid()
+    s = diagonal[i] * x[i]
+    for k in range(neighbor_counts[i]):
+        s += off_diagonal[i, k] * x[neighbors[i, k]]
+    y[i] = s
+
+
+@wp.kernel
+def initial_pressure_guess(
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    previous: wp.array[float],
+    x: wp.array[float],
+):
+    """Warm start from the last step's pressure; P = 0 where the row is not an unknown."""
+    i = wp.tid()
+    value = float(0.0)
+    if is_unknown(kinds[i], free_surface[i]):
+        value = previous[i]
+    x[i] = value
+
+
+@wp.kernel
+def clamp_negative_pressure(pressure: wp.array[float]):
+    """Optional (not the paper's): P = max(P, 0)."""
+    i = wp.tid()
+    pressure[i] = wp.max(pressure[i], 0.0)

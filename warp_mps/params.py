@@ -1,0 +1,189 @@
+"""Run parameters (one frozen dataclass, SI units) and the lattice constants derived from them."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "MPSParams",
+    "LatticeConstants",
+    "PRESETS",
+    "lattice_constants",
+    "ParameterError",
+]
+
+
+class ParameterError(ValueError):
+    """A parameter or scene option outside its allowed range; the message names field, value and range."""
+
+
+def _check_range(name: str, value: float, lo: float | None = None, hi: float | None = None, *, open_lo=False):
+    if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
+        raise ParameterError(f"{name} = {value!r}: must be a finite number")
+    bad_lo = lo is not None and (value <= lo if open_lo else value < lo)
+    bad_hi = hi is not None and value > hi
+    if bad_lo or bad_hi:
+        lo_s = "-inf" if lo is None else f"{lo:g}"
+        hi_s = "inf" if hi is None else f"{hi:g}"
+        bracket = "(" if open_lo else "["
+        raise ParameterError(f"{name} = {value!r}: allowed range is {bracket}{lo_s}, {hi_s}]")
+
+
+@dataclass(frozen=True, kw_only=True)
+class MPSParams:
+    """Physical and numerical parameters of one run (SI units).
+
+    Defaults: the paper's operators and constants (r_e = 2.1 l0 / 4.0 l0, beta = 0.97, eqs. 4-11) with
+    the pressure stabilisers of the MPS textbook code (minimum-pressure gradient, P >= 0, source
+    relaxation 0.2). The literal paper scheme is the preset "paper": measured here, it diverges in
+    still water and in the dam break within 0.1 s (docs/validation.md).
+    """
+
+    dim: int = 2
+    """Space dimension d (2 or 3)."""
+    particle_spacing: float = 0.0073
+    """Initial lattice spacing l0 [m]."""
+    density: float = 1000.0
+    """Fluid density rho [kg/m^3]."""
+    kinematic_viscosity: float = 1.0e-6
+    """nu [m^2/s] (water at 20 C)."""
+    gravity: float = 9.81
+    """Magnitude of gravity [m/s^2], acting along -y."""
+    radius_number_density: float = 2.1
+    """r_e / l0 of the number density (eq. 5, paper 2.3)."""
+    radius_gradient: float = 2.1
+    """r_e / l0 of the gradient (eq. 6, paper 2.3)."""
+    radius_laplacian: float = 4.0
+    """r_e / l0 of the Laplacian (eq. 8), viscosity and pressure Poisson (paper 2.3)."""
+    surface_threshold: float = 0.97
+    """beta: a particle is on the free surface where n* < beta n0 (eq. 11)."""
+    courant: float = 0.2
+    """Courant number C: dt = min(time_step_max, C l0 / max |u|)."""
+    time_step_max: float = 1.0e-3
+    """Largest time step [s] (also the first step's, when the fluid is at rest)."""
+    fixed_time_step: float = 0.0
+    """If > 0, every step uses this dt [s] and the Courant rule is off."""
+    cg_tolerance: float = 1.0e-6
+    """Relative residual ||b - A P|| / ||b|| at which the pressure CG stops."""
+    cg_max_iterations: int = 2000
+    """Iteration cap of the pressure CG."""
+    cg_check_every: int = 8
+    """CG iterations launched between host reads of the convergence flag."""
+    cg_fail_on_cap: bool = False
+    """True: a CG stopped by the cap (not the tolerance) is an error; False: it is counted in the step stats."""
+    relaxation: float = 0.2
+    """Multiplier of the source term of eq. 10 (paper: 1; the MPS textbook code: 0.2)."""
+    compressibility: float = 0.0
+    """Artificial compressibility [1/Pa] added to the diagonal of eq. 10 (0 = paper; textbook 0.45e-9)."""
+    minimum_pressure_gradient: bool = True
+    """Replace P_i by the neighbourhood minimum in eq. 6, so every pair repels (Koshizuka & Oka 1996;
+    the MPS textbook code); False: eq. 6 with P_i as this paper writes it."""
+    clamp_negative_pressure: bool = True
+    """Set negative pressures to 0 after the solve (MPS textbook code; not in the paper)."""
+    neighbor_skin: float = 0.5
+    """Extra search radius / l0 of the per-step neighbour list, covering the motion r -> r* of one step."""
+    neighbor_capacity_factor: float = 1.6
+    """Neighbour-list slots per particle, as a multiple of the count on a perfect lattice."""
+    max_speed: float = 100.0
+    """Fluid speed [m/s] above which the run is stopped as diverged."""
+
+    def __post_init__(self):
+        if self.dim not in (2, 3):
+            raise ParameterError(f"dim = {self.dim!r}: allowed values are 2, 3")
+        _check_range("particle_spacing", self.particle_spacing, 0.0, None, open_lo=True)
+        _check_range("density", self.density, 0.0, None, open_lo=True)
+        _check_range("kinematic_viscosity", self.kinematic_viscosity, 0.0, 10.0)
+        _check_range("gravity", self.gravity, 0.0, 1000.0)
+        for name in ("radius_number_density", "radius_gradient", "radius_laplacian"):
+            _check_range(name, getattr(self, name), 1.0, 10.0, open_lo=True)
+        _check_range("surface_threshold", self.surface_threshold, 0.5, 1.0)
+        _check_range("courant", self.courant, 0.0, 1.0, open_lo=True)
+        _check_range("time_step_max", self.time_step_max, 0.0, 1.0, open_lo=True)
+        _check_range("fixed_time_step", self.fixed_time_step, 0.0, 1.0)
+        _check_range("cg_tolerance", self.cg_tolerance, 0.0, 0.1, open_lo=True)
+        _check_range("cg_max_iterations", self.cg_max_iterations, 1, 10**7)
+        _check_range("cg_check_every", self.cg_check_every, 1, 10**4)
+        _check_range("relaxation", self.relaxation, 0.0, 2.0, open_lo=True)
+        _check_range("compressibility", self.compressibility, 0.0, 1.0e-3)
+        _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
+        _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
+        _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
+        for name in ("cg_max_iterations", "cg_check_every"):
+            if not isinstance(getattr(self, name), int):
+                raise ParameterError(f"{name} = {getattr(self, name)!r}: must be an integer")
+        # The neighbour list is built once per step at r^n and reused at r*: two particles may close
+        # in by at most 2 C l0 in one step, which the skin must cover.
+        if self.fixed_time_step == 0.0 and 2.0 * self.courant > self.neighbor_skin:
+            raise ParameterError(
+                f"courant = {self.courant!r}: must be <= neighbor_skin / 2 = {self.neighbor_skin / 2:g} "
+                "(raise neighbor_skin for a larger Courant number)"
+            )
+
+    @property
+    def search_radius_ratio(self) -> float:
+        """Radius / l0 of the per-step neighbour list: the largest r_e plus the skin."""
+        return max(self.radius_number_density, self.radius_gradient, self.radius_laplacian) + self.neighbor_skin
+
+    def replace(self, **changes: Any) -> MPSParams:
+        return dataclasses.replace(self, **changes)
+
+    def to_json(self) -> str:
+        return json.dumps(dataclasses.asdict(self), sort_keys=True)
+
+    @classmethod
+    def field_names(cls) -> list[str]:
+        return [f.name for f in dataclasses.fields(cls)]
+
+
+PRESETS: dict[str, dict[str, Any]] = {
+    # The defaults: paper radii and beta, textbook pressure stabilisers.
+    "default": {},
+    # Koshizuka & Oka as written: eq. 6 with P_i, eq. 10 unrelaxed, no clamp (unstable, see the class docstring).
+    "paper": {"relaxation": 1.0, "minimum_pressure_gradient": False, "clamp_negative_pressure": False},
+    # MPS textbook code (Koshizuka, Shibata & Murotani; MPS-Basic): r_e 2.1/2.1/3.1 and artificial compressibility.
+    "textbook": {"radius_laplacian": 3.1, "compressibility": 0.45e-9},
+}
+
+
+@dataclass(frozen=True)
+class LatticeConstants:
+    """n0 and lambda (eqs. 5, 9) summed over a perfect lattice of spacing l0 in d dimensions."""
+
+    n0_number_density: float
+    n0_gradient: float
+    n0_laplacian: float
+    lambda_laplacian: float
+    """[m^2]"""
+    neighbor_count_search: int
+    """Lattice neighbours within the neighbour-list radius (sizes the list)."""
+    details: dict = field(default_factory=dict, compare=False)
+
+
+def lattice_sums(dim: int, re_ratio: float, spacing: float = 1.0) -> tuple[int, float, float]:
+    """(neighbour count, n0, lambda [spacing^2]) of eqs. 5 and 9 on a square/cubic lattice."""
+    m = int(math.ceil(re_ratio)) + 1
+    axes = [np.arange(-m, m + 1)] * dim
+    offsets = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim).astype(np.float64)
+    r = np.linalg.norm(offsets, axis=1) * spacing
+    re = re_ratio * spacing
+    inside = (r > 0) & (r < re)
+    w = re / r[inside] - 1.0
+    n0 = float(w.sum())
+    lam = float((r[inside] ** 2 * w).sum() / n0)
+    return int(inside.sum()), n0, lam
+
+
+def lattice_constants(params: MPSParams) -> LatticeConstants:
+    """The constants of eqs. 5-9 for the run's dimension and spacing, computed once per run."""
+    l0 = params.particle_spacing
+    _, n0_nd, _ = lattice_sums(params.dim, params.radius_number_density, l0)
+    _, n0_gr, _ = lattice_sums(params.dim, params.radius_gradient, l0)
+    _, n0_lap, lam = lattice_sums(params.dim, params.radius_laplacian, l0)
+    count, _, _ = lattice_sums(params.dim, params.search_radius_ratio, l0)
+    return LatticeConstants(n0_nd, n0_gr, n0_lap, lam, count)

@@ -1,0 +1,115 @@
+"""Jacobi-preconditioned CG for the pressure Poisson equation (eq. 10), resident on the device.
+
+Every scalar (alpha, beta, dots, the convergence flag) stays on the device: the host reads the flag
+once per `check_every` iterations, and iterations launched after convergence are no-ops, so the
+iteration count is exact. Measured against warp.optim.linear.cg (see docs/benchmarks.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import warp as wp
+
+from . import kernels as K
+
+__all__ = ["JacobiPCG", "PCGResult"]
+
+
+@dataclass
+class PCGResult:
+    iterations: int
+    relative_residual: float
+    converged: bool
+    host_reads: int
+    """How many times the host waited on the device during the solve."""
+
+    def __iter__(self):
+        return iter((self.iterations, self.relative_residual, self.converged))
+
+
+class JacobiPCG:
+    """Work vectors for systems of a fixed size n; `solve` takes the matrix of kernels.pressure."""
+
+    def __init__(self, n: int, *, device):
+        self.n = n
+        self.device = device
+        self.x = wp.zeros(n, dtype=float, device=device)
+        self.r = wp.zeros_like(self.x)
+        self.z = wp.zeros_like(self.x)
+        self.p = wp.zeros_like(self.x)
+        self.q = wp.zeros_like(self.x)
+        self.dots = wp.zeros(4, dtype=float, device=device)
+        self.scalars = wp.zeros(6, dtype=float, device=device)
+        self.status = wp.zeros(3, dtype=wp.int32, device=device)
+        self._dot_views = [self.dots[k : k + 1] for k in range(4)]
+        self.last: PCGResult | None = None
+
+    def _dot(self, a, b, slot: int) -> None:
+        wp.utils.array_inner(a, b, out=self._dot_views[slot])
+
+    def solve(
+        self,
+        neighbors,
+        neighbor_counts,
+        off_diagonal,
+        diagonal,
+        inv_diagonal,
+        rhs,
+        *,
+        tolerance: float,
+        max_iterations: int,
+        check_every: int,
+    ) -> PCGResult:
+        """Solve A x = rhs from the initial guess already in self.x; the solution is left in self.x."""
+        n, dev = self.n, self.device
+        matrix = [neighbors, neighbor_counts, off_diagonal, diagonal]
+        self.status.zero_()  # done = 0 so the first mat-vec runs
+        wp.launch(K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.x, self.status], outputs=[self.q], device=dev)
+        wp.launch(K.residual, dim=n, inputs=[rhs, self.q], outputs=[self.r], device=dev)
+        wp.launch(K.start_iteration, dim=n, inputs=[self.r, inv_diagonal], outputs=[self.z, self.p], device=dev)
+        self._dot(self.r, self.z, 1)
+        self._dot(self.r, self.r, 2)
+        self._dot(rhs, rhs, 3)
+        wp.launch(
+            K.init_scalars,
+            dim=1,
+            inputs=[self.dots, tolerance, max_iterations],
+            outputs=[self.scalars, self.status],
+            device=dev,
+        )
+        host_reads = 0
+        launched = 0
+        while True:
+            for _ in range(check_every):
+                self._iterate(matrix, inv_diagonal)
+            launched += check_every
+            status = self.status.numpy()
+            host_reads += 1
+            if status[0] != 0 or launched >= max_iterations:
+                break
+        scalars = self.scalars.numpy()
+        iterations = int(status[1])
+        bb = float(scalars[2])
+        rr = float(scalars[1])
+        rel = (rr / bb) ** 0.5 if bb > 0.0 else 0.0
+        converged = rel <= tolerance
+        self.last = PCGResult(iterations, rel, converged, host_reads)
+        return self.last
+
+    def _iterate(self, matrix, inv_diagonal) -> None:
+        n, dev = self.n, self.device
+        wp.launch(K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.p, self.status], outputs=[self.q], device=dev)
+        self._dot(self.p, self.q, 0)
+        wp.launch(K.compute_alpha, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)
+        wp.launch(
+            K.update_solution,
+            dim=n,
+            inputs=[self.scalars, self.status, self.p, self.q, inv_diagonal],
+            outputs=[self.x, self.r, self.z],
+            device=dev,
+        )
+        self._dot(self.r, self.z, 1)
+        self._dot(self.r, self.r, 2)
+        wp.launch(K.compute_beta, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)
+        wp.launch(K.update_direction, dim=n, inputs=[self.scalars, self.status, self.z, self.p], device=dev)

@@ -1,0 +1,236 @@
+"""Scenes: initial particles (fluid, wall, dummy), the domain, and the physics each declares.
+
+Walls are lattice layers outside the fluid region (paper 2.5): the layer touching the fluid is `wall`
+(in the pressure solve), the outer ones `dummy` (counted in n only). There are ceil(max r_e / l0)
+layers, so a fluid particle at the wall has a full neighbourhood. Fluid particles sit at the cell
+centres (k + 1/2) l0 of the region, so the wall surface lies half a spacing beyond the last fluid
+row, midway to the wall layer.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .params import MPSParams, ParameterError, _check_range
+
+__all__ = ["Scene", "DamBreakOptions", "StillWaterOptions", "SCENES", "build_scene", "scene_option_names"]
+
+FLUID, WALL, DUMMY = 0, 1, 2
+
+
+@dataclass
+class Scene:
+    """Initial state and metadata of one run; positions are 3-vectors (z = 0 in 2D) [m]."""
+
+    name: str
+    dim: int
+    positions: np.ndarray
+    velocities: np.ndarray
+    kinds: np.ndarray
+    domain_lower: np.ndarray
+    """Fluid leaving the box [domain_lower, domain_upper] stops the run [m]."""
+    domain_upper: np.ndarray
+    physics: frozenset[str]
+    """What the scene needs: 'gravity', 'viscosity' (later: 'moving_walls', 'temperature', ...)."""
+    options: Any
+    info: dict
+
+    @property
+    def particle_count(self) -> int:
+        return len(self.kinds)
+
+    @property
+    def fluid_count(self) -> int:
+        return int((self.kinds == FLUID).sum())
+
+
+@dataclass(frozen=True, kw_only=True)
+class DamBreakOptions:
+    """Collapse of a water column (paper 4.1; Koshizuka & Oka 1996; Martin & Moyce 1952) [m]."""
+
+    column_width: float = 0.146
+    """a: column width, against the left wall."""
+    column_height: float = 0.292
+    """Column height (2a: Martin & Moyce's n^2 = 2)."""
+    tank_width: float = 0.584
+    """Inner tank width (4a)."""
+    tank_height: float = 0.438
+    """Height of the side walls (3a)."""
+    depth: float = 0.146
+    """3D only: inner tank depth (z), filled by the column."""
+
+    def validate(self, l0: float, dim: int) -> None:
+        for f in dataclasses.fields(self):
+            _check_range(f.name, getattr(self, f.name), 0.0, 100.0, open_lo=True)
+        for name in ("column_width", "column_height", "tank_width", "tank_height") + (("depth",) if dim == 3 else ()):
+            if getattr(self, name) < 2 * l0:
+                raise ParameterError(f"{name} = {getattr(self, name)!r}: must be >= 2 particle spacings ({2 * l0:g} m)")
+        if self.column_width > self.tank_width:
+            raise ParameterError(
+                f"column_width = {self.column_width!r}: must be <= tank_width = {self.tank_width!r} (tank too small)"
+            )
+        if self.column_height > self.tank_height:
+            raise ParameterError(
+                f"column_height = {self.column_height!r}: must be <= tank_height = {self.tank_height!r}"
+            )
+
+
+@dataclass(frozen=True, kw_only=True)
+class StillWaterOptions:
+    """A tank of water at rest: hydrostatic pressure rho g (h - y) [m]."""
+
+    water_depth: float = 0.2
+    """h: depth of water."""
+    tank_width: float = 0.2
+    """Inner tank width."""
+    tank_height: float = 0.25
+    """Height of the side walls."""
+    depth: float = 0.1
+    """3D only: inner tank depth (z)."""
+
+    def validate(self, l0: float, dim: int) -> None:
+        for f in dataclasses.fields(self):
+            _check_range(f.name, getattr(self, f.name), 0.0, 100.0, open_lo=True)
+        for name in ("water_depth", "tank_width", "tank_height") + (("depth",) if dim == 3 else ()):
+            if getattr(self, name) < 2 * l0:
+                raise ParameterError(f"{name} = {getattr(self, name)!r}: must be >= 2 particle spacings ({2 * l0:g} m)")
+        if self.water_depth > self.tank_height:
+            raise ParameterError(f"water_depth = {self.water_depth!r}: must be <= tank_height = {self.tank_height!r}")
+
+
+def _cell_centres(extent: np.ndarray, l0: float) -> np.ndarray:
+    """Lattice points (k + 1/2) l0 filling [0, extent) per axis; extent has one entry per dimension."""
+    counts = [max(1, int(round(e / l0))) for e in extent]
+    axes = [(np.arange(c) + 0.5) * l0 for c in counts]
+    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(extent))
+
+
+def _tank_walls(inner: np.ndarray, l0: float, layers: int) -> tuple[np.ndarray, np.ndarray]:
+    """Wall and dummy particles of an open-top box [0, inner] (all axes but y closed on both sides).
+
+    Returns (positions (M, d), kinds (M,)). The layer index of a point outside the box is the
+    Chebyshev distance in lattice cells, so corners belong to the nearer layer: layer 0 = wall.
+    """
+    dim = len(inner)
+    counts = [int(round(e / l0)) for e in inner]
+    ranges = []
+    for axis, c in enumerate(counts):
+        lo = -layers
+        hi = c + layers if axis != 1 else c  # y: no lid, the walls stop at the tank height
+        ranges.append(np.arange(lo, hi))
+    idx = np.stack(np.meshgrid(*ranges, indexing="ij"), axis=-1).reshape(-1, dim)
+    below = np.maximum(-idx, 0)  # cells before the box along each axis (index -1 -> 1)
+    above = np.maximum(idx - (np.array(counts) - 1), 0)
+    layer = np.maximum(below, above).max(axis=1)
+    keep = layer > 0
+    idx, layer = idx[keep], layer[keep]
+    positions = (idx + 0.5) * l0
+    kinds = np.where(layer == 1, WALL, DUMMY).astype(np.int8)
+    return positions, kinds
+
+
+def _assemble(
+    name: str,
+    params: MPSParams,
+    fluid: np.ndarray,
+    tank_inner: np.ndarray,
+    options: Any,
+    info: dict,
+) -> Scene:
+    dim = params.dim
+    l0 = params.particle_spacing
+    layers = int(math.ceil(max(params.radius_number_density, params.radius_gradient, params.radius_laplacian)))
+    walls, wall_kinds = _tank_walls(tank_inner, l0, layers)
+    pos_d = np.concatenate([fluid, walls])
+    kinds = np.concatenate([np.full(len(fluid), FLUID, np.int8), wall_kinds])
+    positions = np.zeros((len(pos_d), 3), np.float64)
+    positions[:, :dim] = pos_d
+    margin = (layers + 1) * l0
+    lower = np.zeros(3)
+    upper = np.zeros(3)
+    lower[:dim] = -margin
+    upper[:dim] = tank_inner + margin
+    upper[1] = tank_inner[1] + 10.0 * tank_inner.max()  # open top: splashes may rise, but not forever
+    if dim == 2:
+        lower[2], upper[2] = -l0, l0
+    return Scene(
+        name=name,
+        dim=dim,
+        positions=positions.astype(np.float32),
+        velocities=np.zeros((len(kinds), 3), np.float32),
+        kinds=kinds,
+        domain_lower=lower,
+        domain_upper=upper,
+        physics=frozenset({"gravity", "viscosity"}),
+        options=options,
+        info={"wall_layers": layers, **info},
+    )
+
+
+def dam_break(params: MPSParams, options: DamBreakOptions) -> Scene:
+    """Water column a x 2a at the left wall of a tank 4a wide, dry bed (Koshizuka & Oka 1996)."""
+    l0 = params.particle_spacing
+    options.validate(l0, params.dim)
+    if params.dim == 2:
+        column = np.array([options.column_width, options.column_height])
+        tank = np.array([options.tank_width, options.tank_height])
+    else:
+        column = np.array([options.column_width, options.column_height, options.depth])
+        tank = np.array([options.tank_width, options.tank_height, options.depth])
+    fluid = _cell_centres(column, l0)
+    return _assemble(
+        "dam_break",
+        params,
+        fluid,
+        _snap(tank, l0),
+        options,
+        {"column_width": float(_snap(column, l0)[0]), "column_height": float(_snap(column, l0)[1])},
+    )
+
+
+def still_water(params: MPSParams, options: StillWaterOptions) -> Scene:
+    """Water of depth h filling a tank, at rest."""
+    l0 = params.particle_spacing
+    options.validate(l0, params.dim)
+    if params.dim == 2:
+        water = np.array([options.tank_width, options.water_depth])
+        tank = np.array([options.tank_width, options.tank_height])
+    else:
+        water = np.array([options.tank_width, options.water_depth, options.depth])
+        tank = np.array([options.tank_width, options.tank_height, options.depth])
+    fluid = _cell_centres(water, l0)
+    return _assemble("still_water", params, fluid, _snap(tank, l0), options, {"water_depth": float(_snap(water, l0)[1])})
+
+
+def _snap(extent: np.ndarray, l0: float) -> np.ndarray:
+    """Extent rounded to whole lattice cells, as the particles fill it."""
+    return np.maximum(np.round(np.asarray(extent) / l0), 1) * l0
+
+
+SCENES = {
+    "dam_break": (dam_break, DamBreakOptions),
+    "still_water": (still_water, StillWaterOptions),
+}
+
+
+def scene_option_names(name: str) -> list[str]:
+    return [f.name for f in dataclasses.fields(SCENES[name][1])]
+
+
+def build_scene(name: str, params: MPSParams, **options: Any) -> Scene:
+    """Build scene `name` with the given options; unknown names or options raise ParameterError."""
+    if name not in SCENES:
+        raise ParameterError(f"scene = {name!r}: allowed values are {', '.join(sorted(SCENES))}")
+    builder, option_type = SCENES[name]
+    unknown = set(options) - set(scene_option_names(name))
+    if unknown:
+        raise ParameterError(
+            f"unknown option(s) {', '.join(sorted(unknown))} for scene {name}: "
+            f"allowed are {', '.join(scene_option_names(name))}"
+        )
+    return builder(params, option_type(**options))

@@ -1,0 +1,318 @@
+"""The semi-implicit MPS step (paper 2.4, Fig. 4) as a pipeline of named stages on one Warp device."""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import warp as wp
+
+from . import kernels as K
+from .params import LatticeConstants, MPSParams, lattice_constants
+from .pcg import JacobiPCG
+from .scenes import Scene
+
+__all__ = ["MPSSolver", "StepStats", "SimulationDiverged"]
+
+log = logging.getLogger(__name__)
+
+
+class SimulationDiverged(RuntimeError):
+    """The run produced NaN/inf, lost fluid from the domain, exceeded the speed bound or the CG cap."""
+
+    def __init__(self, step: int, time: float, cause: str):
+        super().__init__(f"simulation diverged at step {step}, t = {time:.6g} s: {cause}")
+        self.step, self.time, self.cause = step, time, cause
+
+
+@dataclass
+class StepStats:
+    """What one step did."""
+
+    step: int
+    time: float
+    """Simulated time after the step [s]."""
+    dt: float
+    """[s]"""
+    cg_iterations: int
+    cg_relative_residual: float
+    cg_converged: bool
+    max_speed: float
+    """Largest fluid speed after the step [m/s]."""
+
+
+class MPSSolver:
+    """Advance a scene with the MPS method on `device` ('cpu', 'cuda:0', ... or None for Warp's default)."""
+
+    def __init__(self, scene: Scene, params: MPSParams, *, device: str | None = None):
+        if scene.dim != params.dim:
+            raise ValueError(f"scene dim {scene.dim} != params.dim {params.dim}")
+        self.scene = scene
+        self.params = params
+        self.device = wp.get_device(device)
+        self.lattice: LatticeConstants = lattice_constants(params)
+        self.constants = self._make_constants()
+        self.time = 0.0
+        self.step_index = 0
+        self._last_max_speed = 0.0
+
+        n = scene.particle_count
+        d = self.device
+        self.particle_count = n
+        self.positions = wp.array(scene.positions, dtype=wp.vec3, device=d)
+        self.velocities = wp.array(scene.velocities, dtype=wp.vec3, device=d)
+        self.kinds = wp.array(scene.kinds, dtype=wp.int8, device=d)
+        self.ids = np.arange(n, dtype=np.int64)
+        self.pressure = wp.zeros(n, dtype=float, device=d)
+        self.number_density = wp.zeros(n, dtype=float, device=d)
+        self.free_surface = wp.zeros(n, dtype=wp.uint8, device=d)
+        self.positions_star = wp.zeros_like(self.positions)
+        self.velocities_star = wp.zeros_like(self.velocities)
+
+        # Neighbour list sized from the lattice count, with room for compression near walls and impacts.
+        self.max_neighbors = int(math.ceil(self.lattice.neighbor_count_search * params.neighbor_capacity_factor))
+        self.search_radius = params.search_radius_ratio * params.particle_spacing
+        self.neighbors = wp.zeros((n, self.max_neighbors), dtype=wp.int32, device=d)
+        self.neighbor_counts = wp.zeros(n, dtype=wp.int32, device=d)
+        self.grid = wp.HashGrid(*self._grid_dims(), device=d)
+
+        # Pressure system (eq. 10): off-diagonals in the neighbour-list slots.
+        self.off_diagonal = wp.zeros((n, self.max_neighbors), dtype=float, device=d)
+        self.diagonal = wp.zeros(n, dtype=float, device=d)
+        self.inv_diagonal = wp.zeros(n, dtype=float, device=d)
+        self.rhs = wp.zeros(n, dtype=float, device=d)
+        self.pcg = JacobiPCG(n, device=d)
+
+        # Health counters: [0] non-finite, [1] outside domain; [2] neighbour overflow.
+        self._max_speed = wp.zeros(1, dtype=float, device=d)
+        self._counters = wp.zeros(2, dtype=wp.int32, device=d)
+        self._overflow = wp.zeros(1, dtype=wp.int32, device=d)
+        self._lower = wp.vec3(*scene.domain_lower)
+        self._upper = wp.vec3(*scene.domain_upper)
+        log.info(
+            "MPS solver: %d particles (%d fluid), %dD, device %s, n0 = %.4f, lambda = %.4f l0^2, %d neighbour slots",
+            n,
+            scene.fluid_count,
+            params.dim,
+            d,
+            self.lattice.n0_number_density,
+            self.lattice.lambda_laplacian / params.particle_spacing**2,
+            self.max_neighbors,
+        )
+
+    # -- set-up ---------------------------------------------------------------------------------------
+    def _make_constants(self) -> K.MPSConstants:
+        p, lat = self.params, self.lattice
+        l0 = p.particle_spacing
+        c = K.MPSConstants()
+        c.dim = p.dim
+        c.particle_spacing = l0
+        c.radius_number_density = p.radius_number_density * l0
+        c.radius_gradient = p.radius_gradient * l0
+        c.radius_laplacian = p.radius_laplacian * l0
+        c.n0_number_density = lat.n0_number_density
+        c.n0_gradient = lat.n0_gradient
+        c.n0_laplacian = lat.n0_laplacian
+        c.lambda_laplacian = lat.lambda_laplacian
+        c.density = p.density
+        c.kinematic_viscosity = p.kinematic_viscosity
+        c.gravity = wp.vec3(0.0, -p.gravity if "gravity" in self.scene.physics else 0.0, 0.0)
+        c.surface_threshold = p.surface_threshold
+        c.relaxation = p.relaxation
+        c.compressibility = p.compressibility
+        c.minimum_pressure_gradient = int(p.minimum_pressure_gradient)
+        c.clamp_negative_pressure = int(p.clamp_negative_pressure)
+        c.viscosity_enabled = int("viscosity" in self.scene.physics and p.kinematic_viscosity > 0.0)
+        return c
+
+    def _grid_dims(self) -> tuple[int, int, int]:
+        extent = self.scene.positions.max(axis=0) - self.scene.positions.min(axis=0)
+        cells = np.ceil(extent / self.search_radius).astype(int) + 1
+        cap = 256 if self.params.dim == 2 else 128
+        dims = [int(min(max(c, 3), cap)) for c in cells]
+        if self.params.dim == 2:
+            dims[2] = 1  # z = 0: one layer of cells, none visited twice
+        return tuple(dims)
+
+    # -- the step -------------------------------------------------------------------------------------
+    def next_time_step(self) -> float:
+        """dt from the Courant condition on the last step's largest speed, capped by time_step_max [s]."""
+        p = self.params
+        if p.fixed_time_step > 0.0:
+            return p.fixed_time_step
+        dt = p.time_step_max
+        if self._last_max_speed > 0.0:
+            dt = min(dt, p.courant * p.particle_spacing / self._last_max_speed)
+        if "viscosity" in self.scene.physics and p.kinematic_viscosity > 0.0:
+            dt = min(dt, 0.2 * p.particle_spacing**2 / p.kinematic_viscosity)  # explicit diffusion limit
+        return dt
+
+    def step(self, dt: float | None = None) -> StepStats:
+        """Advance one step of the semi-implicit algorithm (Fig. 4); raise SimulationDiverged on failure."""
+        dt = self.next_time_step() if dt is None else dt
+        self._build_neighbors()
+        self._apply_explicit_forces(dt)  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
+        self._compute_number_density()  # n* at r* (eq. 5)
+        self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
+        self._assemble_pressure(dt)  # eq. 10 with the Laplacian model
+        iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
+        self._correct(dt)  # pressure gradient (eq. 6) -> u, r at n+1
+        self.time += dt
+        self.step_index += 1
+        max_speed = self._check_health(converged)
+        return StepStats(self.step_index, self.time, dt, iterations, residual, converged, max_speed)
+
+    def _build_neighbors(self) -> None:
+        self.grid.build(self.positions, self.search_radius)
+        self._overflow.zero_()
+        wp.launch(
+            K.build_neighbor_list,
+            dim=self.particle_count,
+            inputs=[self.grid.id, self.positions, self.search_radius, self.max_neighbors],
+            outputs=[self.neighbors, self.neighbor_counts, self._overflow],
+            device=self.device,
+        )
+
+    def _apply_explicit_forces(self, dt: float) -> None:
+        wp.launch(
+            K.apply_viscosity_and_gravity,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self.positions,
+                self.velocities,
+                self.kinds,
+                self.neighbors,
+                self.neighbor_counts,
+                dt,
+            ],
+            outputs=[self.positions_star, self.velocities_star],
+            device=self.device,
+        )
+
+    def _compute_number_density(self) -> None:
+        wp.launch(
+            K.compute_number_density,
+            dim=self.particle_count,
+            inputs=[self.positions_star, self.neighbors, self.neighbor_counts, self.constants.radius_number_density],
+            outputs=[self.number_density],
+            device=self.device,
+        )
+
+    def _detect_free_surface(self) -> None:
+        wp.launch(
+            K.detect_free_surface,
+            dim=self.particle_count,
+            inputs=[self.constants, self.kinds, self.number_density],
+            outputs=[self.free_surface],
+            device=self.device,
+        )
+
+    def _assemble_pressure(self, dt: float) -> None:
+        wp.launch(
+            K.assemble_pressure_system,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self.positions_star,
+                self.kinds,
+                self.free_surface,
+                self.number_density,
+                self.neighbors,
+                self.neighbor_counts,
+                1.0 / (dt * dt),
+            ],
+            outputs=[self.off_diagonal, self.diagonal, self.inv_diagonal, self.rhs],
+            device=self.device,
+        )
+        wp.launch(
+            K.initial_pressure_guess,
+            dim=self.particle_count,
+            inputs=[self.kinds, self.free_surface, self.pressure],
+            outputs=[self.pcg.x],
+            device=self.device,
+        )
+
+    def _solve_pressure(self) -> tuple[int, float, bool]:
+        p = self.params
+        result = self.pcg.solve(
+            self.neighbors,
+            self.neighbor_counts,
+            self.off_diagonal,
+            self.diagonal,
+            self.inv_diagonal,
+            self.rhs,
+            tolerance=p.cg_tolerance,
+            max_iterations=p.cg_max_iterations,
+            check_every=p.cg_check_every,
+        )
+        wp.copy(self.pressure, self.pcg.x)
+        if p.clamp_negative_pressure:
+            wp.launch(K.clamp_negative_pressure, dim=self.particle_count, inputs=[self.pressure], device=self.device)
+        return result
+
+    def _correct(self, dt: float) -> None:
+        wp.launch(
+            K.apply_pressure_gradient,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self.positions_star,
+                self.velocities_star,
+                self.pressure,
+                self.kinds,
+                self.neighbors,
+                self.neighbor_counts,
+                dt,
+            ],
+            outputs=[self.positions, self.velocities],
+            device=self.device,
+        )
+
+    def _check_health(self, cg_converged: bool) -> float:
+        """One host read per step: the divergence guard (DESIGN.md, Errors) and the next step's speed."""
+        self._max_speed.zero_()
+        self._counters.zero_()
+        wp.launch(
+            K.reduce_step_health,
+            dim=self.particle_count,
+            inputs=[self.positions, self.velocities, self.pressure, self.kinds, self._lower, self._upper],
+            outputs=[self._max_speed, self._counters],
+            device=self.device,
+        )
+        max_speed = float(self._max_speed.numpy()[0])
+        nonfinite, outside = (int(v) for v in self._counters.numpy())
+        overflow = int(self._overflow.numpy()[0])
+        fail = None
+        if overflow:
+            fail = (
+                f"a particle has {overflow} neighbours, more than the {self.max_neighbors} slots "
+                f"(raise neighbor_capacity_factor from {self.params.neighbor_capacity_factor:g})"
+            )
+        elif nonfinite:
+            fail = f"{nonfinite} fluid particles with NaN or inf position, velocity or pressure"
+        elif outside:
+            fail = f"{outside} fluid particles left the domain"
+        elif max_speed > self.params.max_speed:
+            fail = f"fluid speed {max_speed:.4g} m/s exceeds max_speed = {self.params.max_speed:g} m/s"
+        elif not cg_converged and self.params.cg_fail_on_cap:
+            fail = f"pressure CG did not reach tolerance {self.params.cg_tolerance:g} in {self.params.cg_max_iterations} iterations"
+        if fail:
+            raise SimulationDiverged(self.step_index, self.time, fail)
+        self._last_max_speed = max_speed
+        return max_speed
+
+    # -- state ----------------------------------------------------------------------------------------
+    def snapshot(self) -> dict[str, np.ndarray]:
+        """Host copies of the particle state (positions, velocities [m/s], pressure [Pa], ...)."""
+        return {
+            "positions": self.positions.numpy(),
+            "velocities": self.velocities.numpy(),
+            "pressure": self.pressure.numpy(),
+            "number_density": self.number_density.numpy(),
+            "free_surface": self.free_surface.numpy(),
+            "kinds": self.scene.kinds,
+            "ids": self.ids,
+        }
