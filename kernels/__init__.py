@@ -5,6 +5,7 @@ about twice as fast without it.
 """
 
 from .constants import DUMMY, FLUID, WALL, MPSConstants
+from .collision import apply_collisions
 from .correction import apply_pressure_gradient
 from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
@@ -20,6 +21,7 @@ __all__ = [
     "FLUID",
     "WALL",
     "MPSConstants",
+    "apply_collisions",
     "apply_pressure_gradient",
     "apply_viscosity_and_gravity",
     "assemble_pressure_system",

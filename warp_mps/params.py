@@ -40,8 +40,8 @@ class MPSParams:
     """Physical and numerical parameters of one run (SI units).
 
     Defaults: the paper's operators and constants (r_e = 2.1 l0 / 4.0 l0, beta = 0.97, eqs. 4-11) with
-    the pressure stabilisers of the MPS textbook code (minimum-pressure gradient, P >= 0, source
-    relaxation 0.2). The literal paper scheme is the preset "paper": measured here, it diverges in
+    the stabilisers of the MPS textbook code (minimum-pressure gradient, P >= 0, source relaxation 0.2,
+    the collision model). The literal paper scheme is the preset "paper": measured here, it diverges in
     still water and in the dam break within 0.1 s (docs/validation.md).
     """
 
@@ -86,6 +86,12 @@ class MPSParams:
     the MPS textbook code); False: eq. 6 with P_i as this paper writes it."""
     clamp_negative_pressure: bool = True
     """Set negative pressures to 0 after the solve (MPS textbook code; not in the paper)."""
+    collision: bool = True
+    """Apply the short-range collision model after the explicit stage (MPS textbook code; not in the paper)."""
+    collision_distance: float = 0.5
+    """Collision distance / l0 (textbook: 0.5)."""
+    restitution: float = 0.2
+    """Coefficient of restitution e of the collision model (textbook: 0.2)."""
     neighbor_skin: float = 0.5
     """Extra search radius / l0 of the per-step neighbour list, covering the motion r -> r* of one step."""
     neighbor_capacity_factor: float = 1.6
@@ -111,6 +117,8 @@ class MPSParams:
         _check_range("cg_check_every", self.cg_check_every, 1, 10**4)
         _check_range("relaxation", self.relaxation, 0.0, 2.0, open_lo=True)
         _check_range("compressibility", self.compressibility, 0.0, 1.0e-3)
+        _check_range("collision_distance", self.collision_distance, 0.0, 1.0, open_lo=True)
+        _check_range("restitution", self.restitution, 0.0, 1.0)
         _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
         _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
         _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
@@ -145,7 +153,7 @@ PRESETS: dict[str, dict[str, Any]] = {
     # The defaults: paper radii and beta, textbook pressure stabilisers.
     "default": {},
     # Koshizuka & Oka as written: eq. 6 with P_i, eq. 10 unrelaxed, no clamp (unstable, see the class docstring).
-    "paper": {"relaxation": 1.0, "minimum_pressure_gradient": False, "clamp_negative_pressure": False},
+    "paper": {"relaxation": 1.0, "minimum_pressure_gradient": False, "clamp_negative_pressure": False, "collision": False},
     # MPS textbook code (Koshizuka, Shibata & Murotani; MPS-Basic): r_e 2.1/2.1/3.1 and artificial compressibility.
     "textbook": {"radius_laplacian": 3.1, "compressibility": 0.45e-9},
 }

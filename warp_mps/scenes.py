@@ -59,8 +59,8 @@ class DamBreakOptions:
     """Column height (2a: Martin & Moyce's n^2 = 2)."""
     tank_width: float = 0.584
     """Inner tank width (4a)."""
-    tank_height: float = 0.438
-    """Height of the side walls (3a)."""
+    tank_height: float = 0.876
+    """Height of the side walls (6a: the splash on the far wall rises above 5a)."""
     depth: float = 0.146
     """3D only: inner tank depth (z), filled by the column."""
 

@@ -70,6 +70,9 @@ class MPSSolver:
         self.free_surface = wp.zeros(n, dtype=wp.uint8, device=d)
         self.positions_star = wp.zeros_like(self.positions)
         self.velocities_star = wp.zeros_like(self.velocities)
+        if params.collision:
+            self._collision_positions = wp.zeros_like(self.positions)
+            self._collision_velocities = wp.zeros_like(self.velocities)
 
         # Neighbour list sized from the lattice count, with room for compression near walls and impacts.
         self.max_neighbors = int(math.ceil(self.lattice.neighbor_count_search * params.neighbor_capacity_factor))
@@ -154,6 +157,8 @@ class MPSSolver:
         dt = self.next_time_step() if dt is None else dt
         self._build_neighbors()
         self._apply_explicit_forces(dt)  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
+        if self.params.collision:
+            self._apply_collisions(dt)  # short-range inelastic pairs (textbook; optional)
         self._compute_number_density()  # n* at r* (eq. 5)
         self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
         self._assemble_pressure(dt)  # eq. 10 with the Laplacian model
@@ -186,6 +191,28 @@ class MPSSolver:
                 self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
+                dt,
+            ],
+            outputs=[self.positions_star, self.velocities_star],
+            device=self.device,
+        )
+
+    def _apply_collisions(self, dt: float) -> None:
+        # Gather from a copy of u*, r* so every thread sees the velocities before the stage.
+        wp.copy(self._collision_positions, self.positions_star)
+        wp.copy(self._collision_velocities, self.velocities_star)
+        l0 = self.params.particle_spacing
+        wp.launch(
+            K.apply_collisions,
+            dim=self.particle_count,
+            inputs=[
+                self._collision_positions,
+                self._collision_velocities,
+                self.kinds,
+                self.neighbors,
+                self.neighbor_counts,
+                self.params.collision_distance * l0,
+                self.params.restitution,
                 dt,
             ],
             outputs=[self.positions_star, self.velocities_star],
@@ -294,7 +321,13 @@ class MPSSolver:
         elif nonfinite:
             fail = f"{nonfinite} fluid particles with NaN or inf position, velocity or pressure"
         elif outside:
-            fail = f"{outside} fluid particles left the domain"
+            x = self.positions.numpy()
+            fluid = self.scene.kinds == 0
+            bad = np.flatnonzero(fluid & np.any((x < self.scene.domain_lower) | (x > self.scene.domain_upper), axis=1))
+            fail = (
+                f"{outside} fluid particles left the domain [{self.scene.domain_lower.tolist()}, "
+                f"{self.scene.domain_upper.tolist()}] m, e.g. id {int(self.ids[bad[0]])} at {x[bad[0]].tolist()}"
+            )
         elif max_speed > self.params.max_speed:
             fail = f"fluid speed {max_speed:.4g} m/s exceeds max_speed = {self.params.max_speed:g} m/s"
         elif not cg_converged and self.params.cg_fail_on_cap:

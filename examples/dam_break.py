@@ -1,0 +1,99 @@
+"""Dam break: a water column collapses in a tank (Koshizuka & Oka 1996), 2D MPS; ~1 min on --device cpu.
+
+The column (a = 0.146 m wide, 2a high) stands against the left wall of a tank 4a wide. It collapses,
+runs along the bed, climbs the right wall and falls back (paper Fig. 7). Frames go to a USD stage
+(`--stage-path`, `None` to skip) and optionally to HDF5 (`--h5`).
+"""
+
+import argparse
+
+import warp as wp
+
+import warp_mps
+from warp_mps.h5part import H5PartWriter
+from warp_mps.scenes import build_scene
+
+
+class Example:
+    def __init__(self, stage_path="dam_break.usd", *, resolution=20, dim=2, fps=60, h5_path=None, verbose=False):
+        self.frame_dt = 1.0 / fps
+        self.params = warp_mps.MPSParams(dim=dim, particle_spacing=0.146 / resolution)
+        self.scene = build_scene("dam_break", self.params)
+        self.solver = warp_mps.MPSSolver(self.scene, self.params)
+        self.sim_time = 0.0
+        self.renderer = None
+        if stage_path:
+            from warp_mps.usd_stage import UsdStageWriter
+
+            self.renderer = UsdStageWriter(stage_path, scene=self.scene, params=self.params, fps=fps)
+        self.h5 = H5PartWriter(h5_path, scene=self.scene, params=self.params, device=str(self.solver.device)) if h5_path else None
+        self.verbose = verbose
+        self.frame = 0
+
+    def step(self):
+        """Advance one frame (several MPS steps at the Courant time step)."""
+        target = (self.frame + 1) * self.frame_dt
+        while self.solver.time < target - 1e-12:
+            remaining = target - self.solver.time
+            dt = self.solver.next_time_step()
+            dt = remaining / -(-remaining // dt)
+            stats = self.solver.step(dt)
+        self.solver.time = target
+        self.sim_time = target
+        self.frame += 1
+        if self.verbose:
+            print(f"frame {self.frame}: t = {self.sim_time:.3f} s, CG {stats.cg_iterations} it, max speed {stats.max_speed:.2f} m/s")
+
+    def render(self):
+        if self.renderer is None and self.h5 is None:
+            return
+        snap = self.solver.snapshot()
+        if self.renderer is not None:
+            self.renderer.write_frame(snap, time=self.sim_time)
+        if self.h5 is not None:
+            self.h5.write_frame(snap, time=self.sim_time, step=self.solver.step_index)
+
+    def close(self):
+        if self.renderer is not None:
+            self.renderer.close()
+        if self.h5 is not None:
+            self.h5.close()
+
+
+if __name__ == "__main__":
+    from tqdm import trange
+
+    parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--device", type=str, default=None, help="Override the default Warp device.")
+    parser.add_argument(
+        "--stage-path",
+        type=lambda x: None if x == "None" else str(x),
+        default="dam_break.usd",
+        help="Path to the output USD file.",
+    )
+    parser.add_argument("--num-frames", type=int, default=60, help="Total number of frames (at --fps).")
+    parser.add_argument("--fps", type=int, default=60, help="Frames per simulated second.")
+    parser.add_argument("--resolution", type=int, default=20, help="Particles across the column width a (a / l0).")
+    parser.add_argument("--dim", type=int, default=2, choices=(2, 3), help="Space dimension.")
+    parser.add_argument("--h5", type=str, default=None, help="Also write frames to this HDF5 (H5Part) file.")
+    parser.add_argument("--verbose", action="store_true", help="Print per-frame information.")
+
+    args = parser.parse_known_args()[0]
+    wp.config.log_level = wp.LOG_INFO if args.verbose else wp.LOG_WARNING
+
+    with wp.ScopedDevice(args.device):
+        example = Example(
+            stage_path=args.stage_path,
+            resolution=args.resolution,
+            dim=args.dim,
+            fps=args.fps,
+            h5_path=args.h5,
+            verbose=args.verbose,
+        )
+        example.render()
+        try:
+            for _ in trange(args.num_frames, desc="dam break", unit="frame", disable=args.verbose):
+                example.step()
+                example.render()
+        finally:
+            example.close()

@@ -1,0 +1,169 @@
+"""Command line: `python -m warp_mps run SCENE ...` (DESIGN.md, Command line)."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import logging
+import sys
+import typing
+
+from .params import PRESETS, MPSParams, ParameterError
+from .scenes import SCENES, scene_option_names
+
+__all__ = ["main", "parse_set_options"]
+
+
+def _coerce(name: str, text: str, kind) -> typing.Any:
+    try:
+        if kind is bool:
+            if text.lower() in ("1", "true", "yes", "on"):
+                return True
+            if text.lower() in ("0", "false", "no", "off"):
+                return False
+            raise ValueError
+        if kind is int:
+            return int(text)
+        return float(text)
+    except ValueError:
+        raise ParameterError(f"--set {name}={text}: expected a value of type {kind.__name__}") from None
+
+
+def parse_set_options(scene: str, items: list[str]) -> tuple[dict, dict]:
+    """Split `--set KEY=VALUE` items into (MPSParams fields, scene options), typed; unknown keys refused."""
+    param_types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
+    type_of = {"float": float, "int": int, "bool": bool}
+    scene_keys = scene_option_names(scene)
+    params, options = {}, {}
+    for item in items:
+        if "=" not in item:
+            raise ParameterError(f"--set {item!r}: expected KEY=VALUE")
+        key, text = item.split("=", 1)
+        key = key.strip()
+        if key in scene_keys:
+            options[key] = _coerce(key, text, float)
+        elif key in param_types:
+            params[key] = _coerce(key, text, type_of.get(str(param_types[key]), float))
+        else:
+            raise ParameterError(
+                f"--set {key}: unknown key; scene {scene} options: {', '.join(scene_keys)}; "
+                f"parameters: {', '.join(param_types)}"
+            )
+    return params, options
+
+
+def _run(args) -> int:
+    import warp as wp
+    from tqdm import tqdm
+
+    from .h5part import H5PartWriter
+    from .run import simulate
+    from .scenes import build_scene
+    from .solver import MPSSolver, SimulationDiverged
+
+    overrides, options = parse_set_options(args.scene, args.set or [])
+    base = dict(PRESETS[args.preset])
+    base.update(overrides)
+    if args.particle_spacing is not None:
+        base["particle_spacing"] = args.particle_spacing
+    params = MPSParams(dim=args.dim, **base)
+    scene = build_scene(args.scene, params, **options)
+    wp.config.log_level = wp.LOG_INFO if args.verbose else wp.LOG_WARNING
+    wp.init()
+    solver = MPSSolver(scene, params, device=args.device)
+    writers = []
+    if args.h5:
+        writers.append(("h5", H5PartWriter(args.h5, scene=scene, params=params, device=str(solver.device))))
+    if args.usd:
+        from .usd_stage import UsdStageWriter
+
+        writers.append(("usd", UsdStageWriter(args.usd, scene=scene, params=params, fps=1.0 / args.frame_dt)))
+
+    def on_frame(s, k):
+        if not writers:
+            return
+        snap = s.snapshot()
+        for kind, w in writers:
+            if kind == "h5":
+                w.write_frame(snap, time=s.time, step=s.step_index)
+            else:
+                w.write_frame(snap, time=s.time)
+
+    bar = tqdm(total=args.end_time, unit="s", disable=args.quiet, bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}{postfix}]")
+    state = {"t0": None, "steps": 0}
+
+    def on_step(st):
+        import time
+
+        if state["t0"] is None:
+            state["t0"] = time.perf_counter()
+        state["steps"] += 1
+        bar.update(st.time - bar.n)
+        if state["steps"] % 10 == 0:
+            rate = state["steps"] / max(time.perf_counter() - state["t0"], 1e-9)
+            bar.set_postfix_str(f"{rate:.1f} steps/s, CG {st.cg_iterations} it, dt {st.dt:.2e} s", refresh=False)
+
+    print(
+        f"warp-mps: {scene.name} {params.dim}D, {scene.particle_count} particles ({scene.fluid_count} fluid), "
+        f"l0 = {params.particle_spacing:g} m, device {solver.device}",
+        file=sys.stderr,
+    ) if not args.quiet else None
+    try:
+        summary = simulate(solver, end_time=args.end_time, frame_dt=args.frame_dt, on_frame=on_frame, on_step=on_step)
+    except SimulationDiverged as err:
+        bar.close()
+        print(f"error: {err} (frames up to t = {solver.time - 0:.4g} s are on disk)", file=sys.stderr)
+        return 3
+    finally:
+        for _, w in writers:
+            w.close()
+    bar.close()
+    if not args.quiet:
+        print(
+            f"done: {summary.steps} steps, {summary.frames} frames in {summary.wall_seconds:.1f} s "
+            f"({summary.seconds_per_step * 1e3:.1f} ms/step, mean CG {summary.cg_iterations / max(summary.steps, 1):.1f} it, "
+            f"{summary.cg_unconverged_steps} steps at the CG cap)",
+            file=sys.stderr,
+        )
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m warp_mps", description="MPS (Koshizuka & Oka) on NVIDIA Warp")
+    sub = parser.add_subparsers(dest="command", required=True)
+    run = sub.add_parser("run", help="run a scene", formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    run.add_argument("scene", choices=sorted(SCENES))
+    run.add_argument("--device", default=None, help="Warp device: cpu, cuda:0, ...")
+    run.add_argument("--dim", type=int, default=2, choices=(2, 3))
+    run.add_argument("--particle-spacing", type=float, default=None, help="l0 [m]")
+    run.add_argument("--end-time", type=float, default=1.0, help="[s]")
+    run.add_argument("--frame-dt", type=float, default=0.02, help="simulated time between frames [s]")
+    run.add_argument("--h5", default=None, help="HDF5 (H5Part) output path")
+    run.add_argument("--usd", default=None, help="USD stage output path (.usd binary, .usda text)")
+    run.add_argument("--preset", default="default", choices=sorted(PRESETS), help="parameter set")
+    run.add_argument("--set", action="append", metavar="KEY=VALUE", help="scene option or MPSParams field")
+    run.add_argument("--quiet", action="store_true")
+    run.add_argument("--verbose", action="store_true", help="Warp's module-load messages")
+    val = sub.add_parser("validate", help="dam break vs Martin & Moyce, still-water pressure (docs/validation.md)",
+                         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    val.add_argument("--device", default=None)
+    val.add_argument("--resolutions", type=int, nargs="+", default=[10, 20, 40], help="a / l0 of the dam breaks")
+    val.add_argument("--still-water-resolution", type=int, default=20, help="h / l0")
+    val.add_argument("--out", default="docs/validation", help="folder for CSV, JSON and PNG")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    logging.basicConfig(level=logging.WARNING)
+    try:
+        if args.command == "run":
+            return _run(args)
+        if args.command == "validate":
+            from .validate_cli import validate
+
+            return validate(args)
+    except (ParameterError, ValueError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    return 1
