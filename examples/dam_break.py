@@ -26,7 +26,11 @@ class Example:
             from warp_mps.usd_stage import UsdStageWriter
 
             self.renderer = UsdStageWriter(stage_path, scene=self.scene, params=self.params, fps=fps)
-        self.h5 = H5PartWriter(h5_path, scene=self.scene, params=self.params, device=str(self.solver.device)) if h5_path else None
+        self.h5 = (
+            H5PartWriter(h5_path, scene=self.scene, params=self.params, device=str(self.solver.device))
+            if h5_path
+            else None
+        )
         self.verbose = verbose
         self.frame = 0
 
@@ -42,7 +46,9 @@ class Example:
         self.sim_time = target
         self.frame += 1
         if self.verbose:
-            print(f"frame {self.frame}: t = {self.sim_time:.3f} s, CG {stats.cg_iterations} it, max speed {stats.max_speed:.2f} m/s")
+            print(
+                f"frame {self.frame}: t = {self.sim_time:.3f} s, CG {stats.cg_iterations} it, max speed {stats.max_speed:.2f} m/s"
+            )
 
     def render(self):
         if self.renderer is None and self.h5 is None:

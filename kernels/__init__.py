@@ -4,8 +4,8 @@ Every module disables adjoint generation: nothing here is differentiated, and co
 about twice as fast without it.
 """
 
-from .constants import DUMMY, FLUID, WALL, MPSConstants
 from .collision import apply_collisions
+from .constants import DUMMY, FLUID, WALL, MPSConstants
 from .correction import apply_pressure_gradient
 from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
@@ -13,7 +13,12 @@ from .explicit import apply_viscosity_and_gravity
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
 from .pcg import compute_alpha, compute_beta, init_scalars, residual, start_iteration, update_direction, update_solution
-from .pressure import assemble_pressure_system, clamp_negative_pressure, initial_pressure_guess, multiply_pressure_matrix
+from .pressure import (
+    assemble_pressure_system,
+    clamp_negative_pressure,
+    initial_pressure_guess,
+    multiply_pressure_matrix,
+)
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [

@@ -89,7 +89,12 @@ def _run(args) -> int:
             else:
                 w.write_frame(snap, time=s.time)
 
-    bar = tqdm(total=args.end_time, unit="s", disable=args.quiet, bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}{postfix}]")
+    bar = tqdm(
+        total=args.end_time,
+        unit="s",
+        disable=args.quiet,
+        bar_format="{l_bar}{bar}| {n:.4f}/{total:.4f} s [{elapsed}<{remaining}{postfix}]",
+    )
     state = {"t0": None, "steps": 0}
 
     def on_step(st):
@@ -144,8 +149,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", metavar="KEY=VALUE", help="scene option or MPSParams field")
     run.add_argument("--quiet", action="store_true")
     run.add_argument("--verbose", action="store_true", help="Warp's module-load messages")
-    val = sub.add_parser("validate", help="dam break vs Martin & Moyce, still-water pressure (docs/validation.md)",
-                         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    val = sub.add_parser(
+        "validate",
+        help="dam break vs Martin & Moyce, still-water pressure (docs/validation.md)",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
     val.add_argument("--device", default=None)
     val.add_argument("--resolutions", type=int, nargs="+", default=[10, 20, 40], help="a / l0 of the dam breaks")
     val.add_argument("--still-water-resolution", type=int, default=20, help="h / l0")

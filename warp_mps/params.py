@@ -153,7 +153,12 @@ PRESETS: dict[str, dict[str, Any]] = {
     # The defaults: paper radii and beta, textbook pressure stabilisers.
     "default": {},
     # Koshizuka & Oka as written: eq. 6 with P_i, eq. 10 unrelaxed, no clamp (unstable, see the class docstring).
-    "paper": {"relaxation": 1.0, "minimum_pressure_gradient": False, "clamp_negative_pressure": False, "collision": False},
+    "paper": {
+        "relaxation": 1.0,
+        "minimum_pressure_gradient": False,
+        "clamp_negative_pressure": False,
+        "collision": False,
+    },
     # MPS textbook code (Koshizuka, Shibata & Murotani; MPS-Basic): r_e 2.1/2.1/3.1 and artificial compressibility.
     "textbook": {"radius_laplacian": 3.1, "compressibility": 0.45e-9},
 }

@@ -65,7 +65,9 @@ class JacobiPCG:
         n, dev = self.n, self.device
         matrix = [neighbors, neighbor_counts, off_diagonal, diagonal]
         self.status.zero_()  # done = 0 so the first mat-vec runs
-        wp.launch(K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.x, self.status], outputs=[self.q], device=dev)
+        wp.launch(
+            K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.x, self.status], outputs=[self.q], device=dev
+        )
         wp.launch(K.residual, dim=n, inputs=[rhs, self.q], outputs=[self.r], device=dev)
         wp.launch(K.start_iteration, dim=n, inputs=[self.r, inv_diagonal], outputs=[self.z, self.p], device=dev)
         self._dot(self.r, self.z, 1)
@@ -99,7 +101,9 @@ class JacobiPCG:
 
     def _iterate(self, matrix, inv_diagonal) -> None:
         n, dev = self.n, self.device
-        wp.launch(K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.p, self.status], outputs=[self.q], device=dev)
+        wp.launch(
+            K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.p, self.status], outputs=[self.q], device=dev
+        )
         self._dot(self.p, self.q, 0)
         wp.launch(K.compute_alpha, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)
         wp.launch(

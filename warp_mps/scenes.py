@@ -204,7 +204,9 @@ def still_water(params: MPSParams, options: StillWaterOptions) -> Scene:
         water = np.array([options.tank_width, options.water_depth, options.depth])
         tank = np.array([options.tank_width, options.tank_height, options.depth])
     fluid = _cell_centres(water, l0)
-    return _assemble("still_water", params, fluid, _snap(tank, l0), options, {"water_depth": float(_snap(water, l0)[1])})
+    return _assemble(
+        "still_water", params, fluid, _snap(tank, l0), options, {"water_depth": float(_snap(water, l0)[1])}
+    )
 
 
 def _snap(extent: np.ndarray, l0: float) -> np.ndarray:

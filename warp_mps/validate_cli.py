@@ -47,7 +47,13 @@ def validate(args) -> int:
         }
         report["dam_break"].append(row)
         print(json.dumps(row), file=sys.stderr)
-        np.savetxt(out / f"dam_break_front_{res}.csv", np.c_[r.T, r.Z, r.tau, r.H], delimiter=",", header="T,Z,tau,H", comments="")
+        np.savetxt(
+            out / f"dam_break_front_{res}.csv",
+            np.c_[r.T, r.Z, r.tau, r.H],
+            delimiter=",",
+            header="T,Z,tau,H",
+            comments="",
+        )
         ax_z.plot(r.T, r.Z, label=f"MPS a/l0 = {res} (RMS {r.front['rms']:.3f})")
         ax_h.plot(r.tau, r.H, label=f"MPS a/l0 = {res}")
     front = load_reference("martin_moyce_1952_front_n2.csv")
@@ -55,7 +61,9 @@ def validate(args) -> int:
     ax_z.plot(front[:, 0], front[:, 1], "ko", label="Martin & Moyce 1952")
     ax_z.set(xlabel="T = t sqrt(2g/a)", ylabel="Z = z/a", title="Dam break: leading edge", xlim=(0, 3.3))
     ax_h.plot(height[:, 0], height[:, 1], "ko", label="Martin & Moyce 1952")
-    ax_h.set(xlabel="tau = t sqrt(g/a)", ylabel="H = eta/(2a)", title="Dam break: residual column height", xlim=(0, 2.5))
+    ax_h.set(
+        xlabel="tau = t sqrt(g/a)", ylabel="H = eta/(2a)", title="Dam break: residual column height", xlim=(0, 2.5)
+    )
     for ax in (ax_z, ax_h):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)

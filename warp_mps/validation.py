@@ -80,7 +80,13 @@ def run_dam_break(
     def on_frame(s, k):
         snap = s.snapshot()
         x, kinds = snap["positions"], snap["kinds"]
-        rows.append((s.time, dam_break_front(x, kinds, p.particle_spacing), dam_break_column_height(x, kinds, p.particle_spacing)))
+        rows.append(
+            (
+                s.time,
+                dam_break_front(x, kinds, p.particle_spacing),
+                dam_break_column_height(x, kinds, p.particle_spacing),
+            )
+        )
         interior = (kinds == 0) & (snap["free_surface"] == 0)
         if k > 0 and interior.any():  # n and the surface flags exist from the first step on
             n_dev[0] = max(n_dev[0], abs(float(snap["number_density"][interior].mean()) / n0 - 1.0))
@@ -163,7 +169,9 @@ def run_still_water(
         if s.time < settle_time - 1e-12:
             return
         snap = s.snapshot()
-        samples.append((snap["positions"][fluid, 1].copy(), snap["pressure"][fluid].copy(), snap["free_surface"][fluid].copy()))
+        samples.append(
+            (snap["positions"][fluid, 1].copy(), snap["pressure"][fluid].copy(), snap["free_surface"][fluid].copy())
+        )
         stats["max_speed"] = max(stats["max_speed"], float(np.linalg.norm(snap["velocities"][fluid], axis=1).max()))
         interior = fluid & (snap["free_surface"] == 0)
         stats["n"].append(float(snap["number_density"][interior].mean()) / solver.lattice.n0_number_density)

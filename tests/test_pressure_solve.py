@@ -1,0 +1,219 @@
+"""The pressure Poisson system (eq. 10 with the Laplacian model eq. 8) and its device Jacobi PCG.
+
+The solver is run through the stages of one step up to the assembly; the matrix is read back into
+scipy over the unknowns (fluid and wall particles off the free surface, paper 2.5 and eq. 11) and
+checked against eq. 10, for symmetry and definiteness, and against a float64 sparse direct solve.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.spatial import cKDTree
+
+from warp_mps import MPSParams, MPSSolver, build_scene
+
+U32 = 2.0**-24  # float32 unit round-off
+DT = 1.0e-3  # [s]: the default time_step_max, the first step of a run at rest
+
+SCENES = {
+    "still_water-2d": (2, 0.01, "still_water", {"water_depth": 0.1, "tank_width": 0.1, "tank_height": 0.12}),
+    "dam_break-2d": (
+        2,
+        0.01,
+        "dam_break",
+        {"column_width": 0.05, "column_height": 0.1, "tank_width": 0.15, "tank_height": 0.12},
+    ),
+    "still_water-3d": (
+        3,
+        0.02,
+        "still_water",
+        {"water_depth": 0.1, "tank_width": 0.1, "tank_height": 0.12, "depth": 0.06},
+    ),
+}
+
+
+def assembled(name: str, device: str, **changes) -> MPSSolver:
+    """A solver of scene `name` after the stages of one step up to the assembly of eq. 10."""
+    dim, spacing, scene_name, options = SCENES[name]
+    params = MPSParams(dim=dim, particle_spacing=spacing, **changes)
+    solver = MPSSolver(build_scene(scene_name, params, **options), params, device=device)
+    solver._build_neighbors()
+    solver._apply_explicit_forces(DT)
+    if params.collision:  # as in MPSSolver.step: the optional textbook collision stage moves r*, u*
+        solver._apply_collisions(DT)
+    solver._compute_number_density()
+    solver._detect_free_surface()
+    solver._assemble_pressure(DT)
+    assert int(solver._overflow.numpy()[0]) == 0, "neighbour list overflowed: the stored rows are truncated"
+    return solver
+
+
+def export_system(solver: MPSSolver) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
+    """(A, b, unknowns): eq. 10 over the unknowns, float64 copies of the float32 entries, and their indices.
+
+    Rows of non-unknowns (dummies, free surface) are the identity with b = 0 and are left out; an
+    unknown's off-diagonal entries only name unknowns (a known P_j = 0 moves nothing to b).
+    """
+    n = solver.particle_count
+    nb = solver.neighbors.numpy()
+    counts = solver.neighbor_counts.numpy()
+    off = solver.off_diagonal.numpy().astype(np.float64)
+    diag = solver.diagonal.numpy().astype(np.float64)
+    rhs = solver.rhs.numpy().astype(np.float64)
+    slot = np.arange(nb.shape[1])[None, :] < counts[:, None]
+    rows, slots = np.nonzero(slot & (off != 0.0))
+    full = sp.csr_matrix((off[rows, slots], (rows, nb[rows, slots])), shape=(n, n)) + sp.diags(diag)
+    unknown = (solver.kinds.numpy() != 2) & (solver.free_surface.numpy() == 0)
+    idx = np.flatnonzero(unknown)
+    # No entry may couple an unknown to a non-unknown, or the restriction would drop part of A x.
+    coupling = full[idx][:, np.flatnonzero(~unknown)]
+    assert coupling.nnz == 0, f"{coupling.nnz} entries couple unknowns to dummy / free-surface particles"
+    non_unknown = np.flatnonzero(~unknown)
+    assert np.all(diag[non_unknown] == 1.0) and np.all(rhs[non_unknown] == 0.0), "non-unknown rows not identity"
+    return full[idx][:, idx].tocsr(), rhs[idx], idx
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test_matrix_is_eq10(device, name):
+    # A_ij = -2d/(lambda n0) w(|r*_j - r*_i|) (r_e = radius_laplacian), b_i = relaxation rho/dt^2 (n*_i - n0)/n0,
+    # recomputed on the host in float64 from the device's float32 r* and n*. Each float32 entry passes
+    # through ~6 roundings (sqrt, re/r, -1, coef = 2d/(lambda n0) and its product); w's error is ~u re/r.
+    solver = assembled(name, device)
+    p, lat = solver.params, solver.lattice
+    A, b, idx = export_system(solver)
+    assert len(idx) > 20 and np.count_nonzero(b) > 0, "trivial system: nothing to test"
+    pos = solver.positions_star.numpy().astype(np.float64)
+    re = p.radius_laplacian * p.particle_spacing
+    coef = 2.0 * p.dim / (lat.lambda_laplacian * lat.n0_laplacian)
+    coo = A.tocoo()
+    off = coo.row != coo.col
+    i, j = idx[coo.row[off]], idx[coo.col[off]]
+    r = np.linalg.norm(pos[j] - pos[i], axis=1)
+    expected = -coef * np.maximum(re / r - 1.0, 0.0)
+    tol = 8.0 * U32 * coef * (re / r + 1.0)
+    err = np.abs(coo.data[off] - expected)
+    assert np.all(err <= tol), f"off-diagonal: worst |error| / bound {np.max(err / tol):.3g}"
+    # ... and no coupling is missing: every pair of unknowns closer than r_e (brute force at r*, minus a
+    # float32 margin) has its entry, so the neighbour list built at r^n with its skin covered r*.
+    pairs = cKDTree(pos[idx]).query_pairs(re * (1.0 - 1.0e-5), output_type="ndarray")
+    present = A.toarray()[pairs[:, 0], pairs[:, 1]] != 0.0
+    assert np.all(present), f"{np.count_nonzero(~present)} of {len(pairs)} unknown pairs within r_e have A_ij = 0"
+
+    n_star = solver.number_density.numpy().astype(np.float64)[idx]
+    n0 = lat.n0_number_density
+    scale = p.relaxation * p.density / DT**2
+    b_ref = scale * (n_star - n0) / n0
+    b_tol = 6.0 * U32 * scale * (n_star + n0) / n0
+    assert np.all(np.abs(b - b_ref) <= b_tol), f"rhs: worst |error| / bound {np.max(np.abs(b - b_ref) / b_tol):.3g}"
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test_matrix_symmetric_positive_definite(device, name):
+    solver = assembled(name, device)
+    A, _, _ = export_system(solver)
+    # w_ij and w_ji come from r*_j - r*_i and r*_i - r*_j, which differ only in sign, through the same
+    # float32 operations, so the two entries are expected bit for bit equal. The check allows 4 ulp so
+    # that a backend evaluating the two sides with a different operation order or contraction would
+    # still pass, while any asymmetry of the model (e.g. a per-particle n* in the coefficient, or a
+    # truncated neighbour list) is orders of magnitude larger.
+    # One float32 ulp of a value a is at most 2 u |a|.
+    dense = A.toarray()
+    scale = np.maximum(np.abs(dense), np.abs(dense.T))
+    coupled = scale > 0.0
+    ulps = np.abs(dense - dense.T)[coupled] / (2.0 * U32 * scale[coupled])
+    assert np.all(ulps <= 4.0), f"|A_ij - A_ji| up to {ulps.max():.3g} ulp (bound 4)"
+
+    diag = A.diagonal()
+    assert np.all(diag > 0.0), f"non-positive diagonal: min {diag.min():.3g}"
+    # Weak diagonal dominance, A_ii >= sum_j |A_ij|: free-surface neighbours add to A_ii only. A_ii is a
+    # float32 sum of the same K terms: allow (K + 2) u relative.
+    off_sum = np.asarray(abs(A).sum(axis=1)).ravel() - diag
+    k = np.diff(A.indptr)
+    assert np.all(diag >= off_sum * (1.0 - (k + 2) * U32)), "row not weakly diagonally dominant"
+    # Definite, not only semi-definite: every connected set of unknowns reaches the free surface.
+    eig = np.linalg.eigvalsh(dense)
+    assert eig[0] > 0.0, f"smallest eigenvalue {eig[0]:.3g}: singular or indefinite"
+
+
+def solve_and_compare(solver: MPSSolver):
+    A, b, idx = export_system(solver)
+    iterations, reported, converged = solver._solve_pressure()
+    x_all = solver.pcg.x.numpy().astype(np.float64)  # before the P >= 0 clamp, which is not part of the solve
+    return A, b, idx, x_all, iterations, reported, converged
+
+
+@pytest.mark.parametrize("name", list(SCENES))
+def test_pcg_agrees_with_direct_solve(device, name):
+    solver = assembled(name, device)
+    tol = solver.params.cg_tolerance
+    A, b, idx, x_all, iterations, reported, converged = solve_and_compare(solver)
+    x = x_all[idx]
+    outside = np.delete(x_all, idx)
+    assert np.all(outside == 0.0), "P != 0 on a dummy or free-surface particle (identity rows, b = 0)"
+
+    assert converged and reported <= tol, f"CG: converged {converged}, residual {reported:.3g} vs tol {tol:g}"
+
+    # True residual in float64 of the float32 iterate. The reported one is the recursively updated
+    # float32 r = r - alpha q; the two drift apart by the rounding of one mat-vec per iteration. With
+    # the probabilistic rounding model (sums of n terms err ~ sqrt(n) u; Higham & Mary 2019), K_max
+    # terms per row and ||A|| ||x|| ~ || |A| |x| ||, the gap is within
+    #     sqrt((iterations + 1) K_max) u (||b|| + || |A| |x| ||) / ||b||.
+    b_norm = np.linalg.norm(b)
+    true_rel = np.linalg.norm(b - A @ x) / b_norm
+    k_max = int(np.diff(A.indptr).max())
+    ratio = np.linalg.norm(abs(A) @ np.abs(x)) / b_norm
+    gap = math.sqrt((iterations + 1) * k_max) * U32 * (1.0 + ratio)
+    assert abs(true_rel - reported) <= gap, (
+        f"true residual {true_rel:.3g} vs reported {reported:.3g}: gap {abs(true_rel - reported):.3g} > {gap:.3g}"
+    )
+
+    # Forward error: x - x* = A^-1 (A x - b) and ||b|| <= ||A|| ||x*||, so
+    #     ||x - x*|| / ||x*|| <= cond(A) ||b - A x|| / ||b||   (2-norm, exact).
+    # spsolve's own float64 error, ~cond * 1e-16, is covered by the 1e-12 slack.
+    x_direct = spla.spsolve(A.tocsc(), b)
+    eig = np.linalg.eigvalsh(A.toarray())
+    cond = eig[-1] / eig[0]
+    err = np.linalg.norm(x - x_direct) / np.linalg.norm(x_direct)
+    bound = cond * true_rel * 1.001 + 1e-12
+    assert err <= bound, f"||x - x*|| / ||x*|| = {err:.3g} > cond {cond:.3g} x residual {true_rel:.3g}"
+    # Sanity bound, independent of the measured residual: cond (tol + gap) < 1e-3 for these small
+    # tanks (cond ~ 10-100), so a converged pressure is right to 0.1% in norm.
+    assert cond * (tol + gap) < 1e-3, f"cond {cond:.3g}: the tank is too ill-conditioned for this test"
+    assert err <= 1e-3, f"||x - x*|| / ||x*|| = {err:.3g} > 1e-3"
+
+
+@pytest.mark.parametrize("check_every", [1, 3, 8])
+def test_pcg_host_reads(device, check_every):
+    # The loop launches check_every iterations per read of the convergence flag, and iterations launched
+    # after convergence are no-ops: the count and the solution do not depend on check_every, and the host
+    # waits once per batch, ceil(iterations / check_every) times (+1 only if the warm start already met
+    # the tolerance: 0 iterations, one batch of no-ops, one read).
+    solver = assembled("still_water-2d", device, cg_check_every=check_every)
+    _, _, _, x_all, iterations, _, converged = solve_and_compare(solver)
+    reads = solver.pcg.last.host_reads
+    expected = math.ceil(iterations / check_every)
+    assert converged
+    assert reads in (expected, expected + 1), f"{reads} host reads for {iterations} iterations / {check_every}"
+
+    reference = assembled("still_water-2d", device, cg_check_every=1)
+    _, _, _, x_ref, iterations_ref, _, _ = solve_and_compare(reference)
+    assert iterations == iterations_ref, f"iteration count {iterations} depends on check_every (1: {iterations_ref})"
+    np.testing.assert_array_equal(x_all, x_ref, err_msg="solution depends on check_every")
+    if check_every == 8:
+        assert iterations > 2 * check_every, f"only {iterations} iterations: too easy to show batching"
+        assert reads <= iterations // 4, f"{reads} host reads for {iterations} iterations: not batched"
+
+
+def test_pcg_iteration_cap(device):
+    # Three iterations cannot reach 1e-6 (the system needs ~18): the solve stops at the cap and says so.
+    solver = assembled("still_water-2d", device, cg_max_iterations=3)
+    iterations, residual, converged = solver._solve_pressure()
+    assert iterations == 3, f"{iterations} iterations with cg_max_iterations = 3"
+    assert not converged, "CG stopped by the cap reported converged"
+    assert residual > solver.params.cg_tolerance, f"residual {residual:.3g} at the cap"
+    assert solver.pcg.last.host_reads == 1, "3 iterations fit one batch of cg_check_every = 8"
