@@ -126,7 +126,8 @@ def _run(args) -> int:
     if not args.quiet:
         print(
             f"done: {summary.steps} steps, {summary.frames} frames in {summary.wall_seconds:.1f} s "
-            f"({summary.seconds_per_step * 1e3:.1f} ms/step, mean CG {summary.cg_iterations / max(summary.steps, 1):.1f} it, "
+            f"({summary.seconds_per_step * 1e3:.1f} ms/step, "
+            f"mean CG {summary.cg_iterations / max(summary.steps, 1):.1f} it, "
             f"{summary.cg_unconverged_steps} steps at the CG cap)",
             file=sys.stderr,
         )

@@ -331,7 +331,8 @@ class MPSSolver:
         elif max_speed > self.params.max_speed:
             fail = f"fluid speed {max_speed:.4g} m/s exceeds max_speed = {self.params.max_speed:g} m/s"
         elif not cg_converged and self.params.cg_fail_on_cap:
-            fail = f"pressure CG did not reach tolerance {self.params.cg_tolerance:g} in {self.params.cg_max_iterations} iterations"
+            p = self.params
+            fail = f"pressure CG did not reach tolerance {p.cg_tolerance:g} in {p.cg_max_iterations} iterations"
         if fail:
             raise SimulationDiverged(self.step_index, self.time, fail)
         self._last_max_speed = max_speed
