@@ -47,7 +47,8 @@ class Example:
         self.frame += 1
         if self.verbose:
             print(
-                f"frame {self.frame}: t = {self.sim_time:.3f} s, CG {stats.cg_iterations} it, u_max {stats.max_speed:.2f} m/s"
+                f"frame {self.frame}: t = {self.sim_time:.3f} s, "
+                f"CG {stats.cg_iterations} it, u_max {stats.max_speed:.2f} m/s"
             )
 
     def render(self):
