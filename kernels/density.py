@@ -19,7 +19,7 @@ def compute_number_density(
     """Eq. 5: n_i = sum_j w(|r_j - r_i|) over neighbours of every kind (fluid, wall, dummy)."""
     i = wp.tid()
     xi = positions[i]
-    n = 0.0
+    n = float(0.0)
     for k in range(neighbor_counts[i]):
         n += weight(wp.length(positions[neighbors[i, k]] - xi), re)
     number_density[i] = n

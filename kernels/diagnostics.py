@@ -32,7 +32,7 @@ def reduce_step_health(
         wp.atomic_add(counters, 0, 1)
         return
     wp.atomic_max(max_speed, 0, wp.length(v))
-    outside = 0
+    outside = int(0)
     for d in range(3):
         if x[d] < domain_lower[d] or x[d] > domain_upper[d]:
             outside = 1

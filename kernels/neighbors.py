@@ -24,8 +24,8 @@ def build_neighbor_list(
     i = wp.hash_grid_point_id(grid, tid)  # grid order: neighbours of successive threads are close in memory
     xi = positions[i]
     r2_max = search_radius * search_radius
-    count = 0
-    j = 0
+    count = int(0)
+    j = int(0)
     query = wp.hash_grid_query(grid, xi, search_radius)
     while wp.hash_grid_query_next(query, j):
         if j != i:

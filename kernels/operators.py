@@ -49,7 +49,7 @@ def evaluate_divergence(
     """Eq. 7: <div u>_i = d/n0 sum_j (u_j - u_i) . r_ij / |r_ij|^2 w(|r_ij|)."""
     i = wp.tid()
     xi = positions[i]
-    s = 0.0
+    s = float(0.0)
     for k in range(neighbor_counts[i]):
         j = neighbors[i, k]
         r_ij = positions[j] - xi
@@ -74,7 +74,7 @@ def evaluate_laplacian(
     """Eq. 8: <lap phi>_i = 2d / (lambda n0) sum_j (phi_j - phi_i) w(|r_ij|)."""
     i = wp.tid()
     xi = positions[i]
-    s = 0.0
+    s = float(0.0)
     for k in range(neighbor_counts[i]):
         j = neighbors[i, k]
         s += (phi[j] - phi[i]) * weight(wp.length(positions[j] - xi), re)

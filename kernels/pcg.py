@@ -47,7 +47,7 @@ def init_scalars(
     scalars[5] = tolerance * tolerance
     status[1] = 0
     status[2] = max_iterations
-    done = 0
+    done = int(0)
     if dots[2] <= scalars[5] * dots[3] or max_iterations <= 0:
         done = 1
     status[0] = done
@@ -59,7 +59,7 @@ def compute_alpha(dots: wp.array[float], scalars: wp.array[float], status: wp.ar
     if status[0] != 0:
         return
     pq = dots[0]
-    alpha = 0.0
+    alpha = float(0.0)
     if pq > 0.0:
         alpha = scalars[0] / pq
     scalars[3] = alpha
@@ -95,7 +95,7 @@ def compute_beta(dots: wp.array[float], scalars: wp.array[float], status: wp.arr
     status[1] = status[1] + 1
     rz_new = dots[1]
     scalars[1] = dots[2]
-    beta = 0.0
+    beta = float(0.0)
     if scalars[0] != 0.0:
         beta = rz_new / scalars[0]
     scalars[4] = beta

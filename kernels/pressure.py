@@ -48,10 +48,10 @@ def assemble_pressure_system(
         return
     xi = positions[i]
     coef = 2.0 * float(c.dim) / (c.lambda_laplacian * c.n0_laplacian)
-    a_ii = 0.0
+    a_ii = float(0.0)
     for k in range(count):
         j = neighbors[i, k]
-        a_ij = 0.0
+        a_ij = float(0.0)
         if kinds[j] != DUMMY:
             a = coef * weight(wp.length(positions[j] - xi), c.radius_laplacian)
             a_ii += a
@@ -98,7 +98,7 @@ def initial_pressure_guess(
 ):
     """Warm start from the last step's pressure; P = 0 where the row is not an unknown."""
     i = wp.tid()
-    value = 0.0
+    value = float(0.0)
     if is_unknown(kinds[i], free_surface[i]):
         value = previous[i]
     x[i] = value

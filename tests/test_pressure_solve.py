@@ -75,6 +75,7 @@ def export_system(solver: MPSSolver) -> tuple[sp.csr_matrix, np.ndarray, np.ndar
     assert coupling.nnz == 0, f"{coupling.nnz} entries couple unknowns to dummy / free-surface particles"
     non_unknown = np.flatnonzero(~unknown)
     assert np.all(diag[non_unknown] == 1.0) and np.all(rhs[non_unknown] == 0.0), "non-unknown rows not identity"
+    assert not np.any(slot[non_unknown] & (off[non_unknown] != 0.0)), "non-unknown rows have off-diagonal entries"
     return full[idx][:, idx].tocsr(), rhs[idx], idx
 
 
@@ -82,7 +83,8 @@ def export_system(solver: MPSSolver) -> tuple[sp.csr_matrix, np.ndarray, np.ndar
 def test_matrix_is_eq10(device, name):
     # A_ij = -2d/(lambda n0) w(|r*_j - r*_i|) (r_e = radius_laplacian), b_i = relaxation rho/dt^2 (n*_i - n0)/n0,
     # recomputed on the host in float64 from the device's float32 r* and n*. Each float32 entry passes
-    # through ~6 roundings (sqrt, re/r, -1, coef = 2d/(lambda n0) and its product); w's error is ~u re/r.
+    # through at most 8 roundings (difference, dot, sqrt, re, re/r, -1, coef = 2d/(lambda n0), product),
+    # each relative to at most re/r + 1 times coef (w's own error is ~u re/r, largest where w -> 0).
     solver = assembled(name, device)
     p, lat = solver.params, solver.lattice
     A, b, idx = export_system(solver)
@@ -217,3 +219,35 @@ def test_pcg_iteration_cap(device):
     assert not converged, "CG stopped by the cap reported converged"
     assert residual > solver.params.cg_tolerance, f"residual {residual:.3g} at the cap"
     assert solver.pcg.last.host_reads == 1, "3 iterations fit one batch of cg_check_every = 8"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="JacobiPCG: with b = 0 the relative test ||r|| <= tol ||b|| can never hold; CG runs to the cap, "
+    "float32 underflow breaks it down (x ~ 1e17) and it reports converged with residual 0.0",
+)
+def test_pcg_zero_rhs_gives_zero_pressure(device):
+    # b = 0 has the solution P = 0 (A is definite, test above). A warm start from the last step's pressure
+    # must be driven to 0, or the solve must say it failed; it must not return garbage as converged.
+    solver = assembled("still_water-2d", device)
+    unknown = (solver.kinds.numpy() != 2) & (solver.free_surface.numpy() == 0)
+    solver.rhs.zero_()
+    x0 = np.where(unknown, 1000.0, 0.0).astype(np.float32)  # [Pa]
+    solver.pcg.x.assign(x0)
+    p = solver.params
+    result = solver.pcg.solve(
+        solver.neighbors,
+        solver.neighbor_counts,
+        solver.off_diagonal,
+        solver.diagonal,
+        solver.inv_diagonal,
+        solver.rhs,
+        tolerance=p.cg_tolerance,
+        max_iterations=p.cg_max_iterations,
+        check_every=p.cg_check_every,
+    )
+    x = solver.pcg.x.numpy()
+    assert np.all(np.isfinite(x)), "non-finite pressure"
+    if result.converged:
+        # ||x|| <= ||A^-1|| ||A x|| and A x ~ r: a converged answer to b = 0 is 0 up to round-off of x0.
+        assert np.abs(x).max() <= 1e-3 * x0.max(), f"converged, but max |P| = {np.abs(x).max():.3g} Pa"
