@@ -1,9 +1,10 @@
 """Jacobi-preconditioned conjugate gradients (Hestenes & Stiefel; Saad, Iterative Methods, alg. 9.1),
 as vector kernels whose scalars live on the device so the loop needs no host synchronisation.
 
-scalars: [0] r.z, [1] r.r, [2] b.b, [3] alpha, [4] beta, [5] tol^2;
+scalars: [0] r.z, [1] r.r, [2] reference r.r (b.b, or r0.r0 when b = 0), [3] alpha, [4] beta, [5] tol^2;
 dots (filled by wp.utils.array_inner): [0] p.q, [1] r.z new, [2] r.r new, [3] b.b;
-status (int): [0] done, [1] iterations, [2] max iterations.
+status (int): [0] 0 running / 1 converged / 2 stopped at the cap / 3 breakdown (p.q <= 0),
+[1] iterations, [2] max iterations. The device alone decides convergence; the host reads the reason.
 """
 
 import warp as wp
@@ -40,29 +41,39 @@ def init_scalars(
     scalars: wp.array[float],
     status: wp.array[wp.int32],
 ):
-    """Store r.z, r.r, b.b; done at once if the warm start already meets the tolerance."""
+    """Store r.z, r.r and the reference ||b||^2; converged at once if the warm start meets the tolerance.
+
+    With b = 0 (the solution is P = 0) ||b|| cannot serve: the reference is then ||r0||^2, so the
+    tolerance is relative to the initial residual instead of never being met.
+    """
     scalars[0] = dots[1]
     scalars[1] = dots[2]
-    scalars[2] = dots[3]
+    reference = dots[3]
+    if reference <= 0.0:
+        reference = dots[2]
+    scalars[2] = reference
     scalars[5] = tolerance * tolerance
     status[1] = 0
     status[2] = max_iterations
-    done = int(0)
-    if dots[2] <= scalars[5] * dots[3] or max_iterations <= 0:
-        done = 1
-    status[0] = done
+    state = int(0)
+    if dots[2] <= scalars[5] * reference:
+        state = 1
+    elif max_iterations <= 0:
+        state = 2
+    status[0] = state
 
 
 @wp.kernel
 def compute_alpha(dots: wp.array[float], scalars: wp.array[float], status: wp.array[wp.int32]):
-    """alpha = r.z / p.q."""
+    """alpha = r.z / p.q; p.q <= 0 (A not positive definite on p, or p = 0) is a breakdown: stop."""
     if status[0] != 0:
         return
     pq = dots[0]
-    alpha = float(0.0)
     if pq > 0.0:
-        alpha = scalars[0] / pq
-    scalars[3] = alpha
+        scalars[3] = scalars[0] / pq
+    else:
+        scalars[3] = 0.0
+        status[0] = 3
 
 
 @wp.kernel
@@ -100,8 +111,10 @@ def compute_beta(dots: wp.array[float], scalars: wp.array[float], status: wp.arr
         beta = rz_new / scalars[0]
     scalars[4] = beta
     scalars[0] = rz_new
-    if dots[2] <= scalars[5] * scalars[2] or status[1] >= status[2]:
+    if dots[2] <= scalars[5] * scalars[2]:
         status[0] = 1
+    elif status[1] >= status[2]:
+        status[0] = 2
 
 
 @wp.kernel

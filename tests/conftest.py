@@ -11,7 +11,7 @@ import warp as wp
 
 from warp_mps import kernels
 
-wp.config.quiet = True
+wp.config.log_level = wp.LOG_WARNING
 
 DEVICES = ["cpu"] + (["cuda:0"] if wp.is_cuda_available() else [])
 

@@ -221,11 +221,6 @@ def test_pcg_iteration_cap(device):
     assert solver.pcg.last.host_reads == 1, "3 iterations fit one batch of cg_check_every = 8"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="JacobiPCG: with b = 0 the relative test ||r|| <= tol ||b|| can never hold; CG runs to the cap, "
-    "float32 underflow breaks it down (x ~ 1e17) and it reports converged with residual 0.0",
-)
 def test_pcg_zero_rhs_gives_zero_pressure(device):
     # b = 0 has the solution P = 0 (A is definite, test above). A warm start from the last step's pressure
     # must be driven to 0, or the solve must say it failed; it must not return garbage as converged.

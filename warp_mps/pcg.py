@@ -16,16 +16,25 @@ from . import kernels as K
 __all__ = ["JacobiPCG", "PCGResult"]
 
 
+STOP_REASONS = {1: "converged", 2: "iteration cap", 3: "breakdown (p.Ap <= 0)"}
+
+
 @dataclass
 class PCGResult:
     iterations: int
     relative_residual: float
+    """||r|| / ||b|| (relative to ||r0|| when b = 0), as tracked by the CG recursion."""
     converged: bool
+    stop_reason: str
     host_reads: int
     """How many times the host waited on the device during the solve."""
 
     def __iter__(self):
         return iter((self.iterations, self.relative_residual, self.converged))
+
+    def __post_init__(self):
+        if self.stop_reason not in STOP_REASONS.values():
+            raise ValueError(f"unknown CG stop reason {self.stop_reason!r}")
 
 
 class JacobiPCG:
@@ -92,11 +101,14 @@ class JacobiPCG:
                 break
         scalars = self.scalars.numpy()
         iterations = int(status[1])
-        bb = float(scalars[2])
+        reference = float(scalars[2])
         rr = float(scalars[1])
-        rel = (rr / bb) ** 0.5 if bb > 0.0 else 0.0
-        converged = rel <= tolerance
-        self.last = PCGResult(iterations, rel, converged, host_reads)
+        if reference > 0.0:
+            rel = (rr / reference) ** 0.5
+        else:
+            rel = 0.0 if rr == 0.0 else float("inf")  # b = 0 and r0 = 0: exact at once
+        reason = STOP_REASONS.get(int(status[0]), "iteration cap")
+        self.last = PCGResult(iterations, rel, reason == "converged", reason, host_reads)
         return self.last
 
     def _iterate(self, matrix, inv_diagonal) -> None:

@@ -88,7 +88,7 @@ class MPSSolver:
         self.rhs = wp.zeros(n, dtype=float, device=d)
         self.pcg = JacobiPCG(n, device=d)
 
-        # Health counters: [0] non-finite, [1] outside domain; [2] neighbour overflow.
+        # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
         self._counters = wp.zeros(2, dtype=wp.int32, device=d)
         self._overflow = wp.zeros(1, dtype=wp.int32, device=d)
