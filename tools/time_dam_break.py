@@ -43,7 +43,8 @@ while solver.time < args.end_time:
     if solver.time >= next_frame:
         snap = solver.snapshot()
         T.append(solver.time * t_scale)
-        Z.append(dam_break_front(snap["positions"], snap["kinds"], params.particle_spacing) / scene.info["column_width"])
+        front = dam_break_front(snap["positions"], snap["kinds"], params.particle_spacing)
+        Z.append(front / scene.info["column_width"])
         next_frame += args.end_time / 60
 half = len(times) // 2
 result = {

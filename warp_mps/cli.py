@@ -79,7 +79,10 @@ def _run(args) -> int:
 
         writers.append(("usd", UsdStageWriter(args.usd, scene=scene, params=params, fps=1.0 / args.frame_dt)))
 
+    last_frame = {"time": None}
+
     def on_frame(s, k):
+        last_frame["time"] = s.time
         if not writers:
             return
         snap = s.snapshot()
@@ -117,7 +120,8 @@ def _run(args) -> int:
         summary = simulate(solver, end_time=args.end_time, frame_dt=args.frame_dt, on_frame=on_frame, on_step=on_step)
     except SimulationDiverged as err:
         bar.close()
-        print(f"error: {err} (frames up to t = {solver.time - 0:.4g} s are on disk)", file=sys.stderr)
+        written = f"frames up to t = {last_frame['time']:.4g} s are on disk" if writers else "no output requested"
+        print(f"error: {err} ({written})", file=sys.stderr)
         return 3
     finally:
         for _, w in writers:
