@@ -10,9 +10,9 @@ _checkout = _Path(__file__).resolve().parent.parent
 if not (_Path(__file__).parent / "kernels").is_dir() and (_checkout / "kernels" / "__init__.py").is_file():
     __path__.append(str(_checkout))
 
-from .params import PRESETS, LatticeConstants, MPSParams, ParameterError, lattice_constants
-from .scenes import SCENES, Scene, build_scene
-from .solver import MPSSolver, SimulationDiverged, StepStats
+from .params import PRESETS, LatticeConstants, MPSParams, ParameterError, lattice_constants  # noqa: E402
+from .scenes import SCENES, Scene, build_scene  # noqa: E402
+from .solver import MPSSolver, SimulationDiverged, StepStats  # noqa: E402
 
 __all__ = [
     "PRESETS",
