@@ -1,10 +1,19 @@
 """Physics of the whole step: dam break against Martin & Moyce (1952), still water against rho g (h - y),
 conservation. Fast cases run at coarse resolution; the bounds of docs/validation.md are `-m slow`."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from warp_mps.validation import run_dam_break, run_still_water
+from warp_mps import validation
+from warp_mps.validation import run_still_water
+
+ASSETS = str(Path(__file__).resolve().parent.parent / "assets")
+
+
+def run_dam_break(resolution, **kw):
+    return validation.run_dam_break(resolution, assets=ASSETS, **kw)
 
 
 def test_dam_break_coarse_conserves_and_runs_ahead(device):

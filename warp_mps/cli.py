@@ -163,6 +163,7 @@ def build_parser() -> argparse.ArgumentParser:
     val.add_argument("--resolutions", type=int, nargs="+", default=[10, 20, 40], help="a / l0 of the dam breaks")
     val.add_argument("--still-water-resolution", type=int, default=20, help="h / l0")
     val.add_argument("--out", default="docs/validation", help="folder for CSV, JSON and PNG")
+    val.add_argument("--assets", default=None, help="folder of the reference CSVs (default: the checkout's assets/)")
     return parser
 
 

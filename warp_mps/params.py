@@ -63,8 +63,9 @@ class MPSParams:
     """r_e / l0 of the Laplacian (eq. 8), viscosity and pressure Poisson (paper 2.3)."""
     surface_threshold: float = 0.97
     """beta: a particle is on the free surface where n* < beta n0 (eq. 11)."""
-    courant: float = 0.2
-    """Courant number C: dt = min(time_step_max, C l0 / max |u|)."""
+    courant: float = 0.1
+    """Courant number C: dt = min(time_step_max, C l0 / max |u|). With the relaxed source of eq. 10 the
+    dam-break front still moves with dt at C = 0.2 (docs/validation.md): 0.1 is the default."""
     time_step_max: float = 1.0e-3
     """Largest time step [s] (also the first step's, when the fluid is at rest)."""
     fixed_time_step: float = 0.0

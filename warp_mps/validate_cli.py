@@ -29,7 +29,9 @@ def validate(args) -> int:
     fig, (ax_z, ax_h) = plt.subplots(1, 2, figsize=(11, 4.2))
     for res in args.resolutions:
         with tqdm(total=1.0, desc=f"dam break a/l0={res}", bar_format="{l_bar}{bar}| {elapsed}<{remaining}") as bar:
-            r = run_dam_break(res, device=args.device, progress=lambda f, bar=bar: bar.update(f - bar.n))
+            r = run_dam_break(
+                res, device=args.device, assets=args.assets, progress=lambda f, bar=bar: bar.update(f - bar.n)
+            )
         report["device"] = r.device
         row = {
             "a_over_l0": res,
@@ -56,8 +58,8 @@ def validate(args) -> int:
         )
         ax_z.plot(r.T, r.Z, label=f"MPS a/l0 = {res} (RMS {r.front['rms']:.3f})")
         ax_h.plot(r.tau, r.H, label=f"MPS a/l0 = {res}")
-    front = load_reference("martin_moyce_1952_front_n2.csv")
-    height = load_reference("martin_moyce_1952_height_n2.csv")
+    front = load_reference("martin_moyce_1952_front_n2.csv", args.assets)
+    height = load_reference("martin_moyce_1952_height_n2.csv", args.assets)
     ax_z.plot(front[:, 0], front[:, 1], "ko", label="Martin & Moyce 1952")
     ax_z.set(xlabel="T = t sqrt(2g/a)", ylabel="Z = z/a", title="Dam break: leading edge", xlim=(0, 3.3))
     ax_h.plot(height[:, 0], height[:, 1], "ko", label="Martin & Moyce 1952")

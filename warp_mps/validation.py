@@ -59,9 +59,11 @@ def run_dam_break(
     params: MPSParams | None = None,
     dim: int = 2,
     progress=None,
+    assets: str | None = None,
 ) -> DamBreakResult:
     """Run the Koshizuka & Oka dam break (a = 0.146 m) at l0 = a / resolution and compare it with
-    Martin & Moyce: front Z(T) for T <= 3 and column height H(tau) over the same time."""
+    Martin & Moyce: front Z(T) for T <= 3 and column height H(tau) over the same time. `assets` is the
+    folder of the reference CSVs (default: the checkout's assets/)."""
     a = 0.146
     base = params or MPSParams()
     p = base.replace(dim=dim, particle_spacing=a / resolution)
@@ -99,8 +101,8 @@ def run_dam_break(
     Z = z / a_sim
     tau = t * math.sqrt(g / a_sim)
     H = h / scene.info["column_height"]
-    front = compare_with_reference(T, Z, load_reference("martin_moyce_1952_front_n2.csv"), 3.0)
-    height = compare_with_reference(tau, H, load_reference("martin_moyce_1952_height_n2.csv"), tau.max())
+    front = compare_with_reference(T, Z, load_reference("martin_moyce_1952_front_n2.csv", assets), 3.0)
+    height = compare_with_reference(tau, H, load_reference("martin_moyce_1952_height_n2.csv", assets), tau.max())
     snap = solver.snapshot()
     fluid_x = snap["positions"][scene.kinds == 0]
     outside = int(np.sum(np.any((fluid_x < scene.domain_lower) | (fluid_x > scene.domain_upper), axis=1)))
