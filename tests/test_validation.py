@@ -69,3 +69,45 @@ def test_still_water_hydrostatic_within_five_percent():
     assert abs(r.slope_ratio - 1.0) < 0.05, r.slope_ratio
     assert abs(r.bottom_ratio - 1.0) < 0.05, r.bottom_ratio
     assert abs(r.mean_n_ratio - 1.0) < 0.02
+
+
+def test_dam_break_3d_short_run_conserves(device):
+    # 3D, a/l0 = 4 (4 x 8 x 2 fluid), 60 steps of the collapse: every particle kept, finite, inside, and the
+    # interior number density within 2 % of n0 (eq. 10 holds the density in 3D with the 3D n0, lambda).
+    from warp_mps import MPSParams, MPSSolver, build_scene
+
+    p = MPSParams(dim=3, particle_spacing=0.146 / 4)
+    scene = build_scene("dam_break", p, depth=0.073)
+    solver = MPSSolver(scene, p, device=device)
+    for _ in range(60):
+        stats = solver.step()
+    snap = solver.snapshot()
+    fluid = scene.kinds == 0
+    assert fluid.sum() == 64
+    assert np.isfinite(snap["positions"]).all() and np.isfinite(snap["pressure"]).all()
+    assert stats.cg_converged
+    interior = fluid & (snap["free_surface"] == 0)
+    n_ratio = snap["number_density"][interior].mean() / solver.lattice.n0_number_density
+    assert abs(n_ratio - 1.0) < 0.02, n_ratio
+    # the column has started to collapse: its top has dropped and its front advanced
+    x = snap["positions"][fluid]
+    assert x[:, 1].max() < 0.292 - 0.5 * p.particle_spacing
+    assert x[:, 0].max() > 0.146 - 0.5 * p.particle_spacing
+
+
+@pytest.mark.slow
+def test_still_water_3d_hydrostatic():
+    # 3D tank 0.1 x 0.1 x 0.1 m of water, h/l0 = 8 (512 fluid): slope and bottom pressure within 5 %.
+    r = run_still_water(8, device="cpu", settle_time=0.5, average_time=0.5, dim=3, width=0.1, depth=0.1)
+    assert abs(r.slope_ratio - 1.0) < 0.05, r.slope_ratio
+    assert abs(r.bottom_ratio - 1.0) < 0.05, r.bottom_ratio
+    assert r.fluid_count[0] == r.fluid_count[1]
+
+
+@pytest.mark.slow
+def test_dam_break_3d_front():
+    # 3D column a x 2a x a at a/l0 = 6: the same Martin & Moyce bound as 2D (the flow is 2D in the mean).
+    r = run_dam_break(6, device="cpu", dim=3)
+    assert r.front["rms"] <= 0.30, r.front
+    assert r.fluid_count[0] == r.fluid_count[1]
+    assert r.outside == 0
