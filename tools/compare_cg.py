@@ -80,8 +80,10 @@ x = wp.zeros(n, dtype=float, device=dev)
 def builtin():
     x.zero_()
     it, res, atol = wpl.cg(A, b, x, tol=args.tolerance, maxiter=5000, M=M, check_every=10, use_cuda_graph=False)
-    bnorm = float(np.linalg.norm(b.numpy()))
-    return int(it.numpy()[0]) if hasattr(it, "numpy") else int(it), float(np.sqrt(float(res.numpy()[0]))) / bnorm if hasattr(res, "numpy") else float(res) / bnorm
+    # returns (iterations, squared residual norm, absolute tolerance), as device arrays or host numbers
+    iterations = int(it.numpy()[0]) if hasattr(it, "numpy") else int(it)
+    squared = float(res.numpy()[0]) if hasattr(res, "numpy") else float(res)
+    return iterations, np.sqrt(squared) / float(np.linalg.norm(b.numpy()))
 
 
 out = {"device": str(dev), "unknowns": int(((scene.kinds != 2) & (s.free_surface.numpy() == 0)).sum()), "rows": n}
