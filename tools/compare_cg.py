@@ -10,6 +10,7 @@ import json
 import time
 
 import numpy as np
+import scipy.sparse
 import warp as wp
 import warp.optim.linear as wpl
 import warp.sparse as wps
@@ -55,6 +56,7 @@ A = wps.bsr_from_triplets(
     wp.array(vals.astype(np.float32), device=dev),
 )
 M = wpl.preconditioner(A, "diag")
+A_host = scipy.sparse.csr_matrix((vals.astype(np.float64), (rows, cols)), shape=(n, n))
 b = s.rhs
 
 
@@ -71,7 +73,7 @@ def own():
         max_iterations=5000,
         check_every=params.cg_check_every,
     )
-    return r.iterations, r.relative_residual
+    return r.iterations, true_residual(s.pcg.x)
 
 
 x = wp.zeros(n, dtype=float, device=dev)
@@ -80,10 +82,14 @@ x = wp.zeros(n, dtype=float, device=dev)
 def builtin():
     x.zero_()
     it, res, atol = wpl.cg(A, b, x, tol=args.tolerance, maxiter=5000, M=M, check_every=10, use_cuda_graph=False)
-    # returns (iterations, squared residual norm, absolute tolerance), as device arrays or host numbers
     iterations = int(it.numpy()[0]) if hasattr(it, "numpy") else int(it)
-    squared = float(res.numpy()[0]) if hasattr(res, "numpy") else float(res)
-    return iterations, np.sqrt(squared) / float(np.linalg.norm(b.numpy()))
+    return iterations, true_residual(x)
+
+
+def true_residual(x_dev) -> float:
+    """||b - A x|| / ||b|| in float64 on the host, the same measure for both solvers."""
+    bb = b.numpy().astype(np.float64)
+    return float(np.linalg.norm(bb - A_host @ x_dev.numpy().astype(np.float64)) / np.linalg.norm(bb))
 
 
 out = {"device": str(dev), "unknowns": int(((scene.kinds != 2) & (s.free_surface.numpy() == 0)).sum()), "rows": n}
