@@ -37,12 +37,7 @@ class Example:
     def step(self):
         """Advance one frame (several MPS steps at the Courant time step)."""
         target = (self.frame + 1) * self.frame_dt
-        while self.solver.time < target - 1e-12:
-            remaining = target - self.solver.time
-            dt = self.solver.next_time_step()
-            dt = remaining / -(-remaining // dt)
-            stats = self.solver.step(dt)
-        self.solver.time = target
+        stats = self.solver.advance_to(target)
         self.sim_time = target
         self.frame += 1
         if self.verbose:

@@ -40,9 +40,8 @@ def simulate(
 ) -> RunSummary:
     """Advance `solver` to `end_time` [s]; call on_frame(solver, k) at t = k frame_dt (k = 0 first).
 
-    Steps are shortened evenly before each frame time so frames fall exactly on it, never with a
-    sliver of a step (a tiny dt would inflate the 1/dt^2 source of eq. 10 and the velocity correction).
-    A SimulationDiverged from a step propagates after the frames before it are written.
+    Frames fall exactly on their times (MPSSolver.advance_to). A SimulationDiverged from a step
+    propagates after the frames before it are written.
     """
     if not (end_time > 0.0 and math.isfinite(end_time)):
         raise ValueError(f"end_time = {end_time!r}: must be a positive number of seconds")
@@ -54,21 +53,18 @@ def simulate(
     if on_frame:
         on_frame(solver, 0)
     summary.frames = 1
+
+    def count(stats: StepStats) -> None:
+        summary.steps += 1
+        summary.cg_iterations += stats.cg_iterations
+        summary.cg_unconverged_steps += int(not stats.cg_converged)
+        if keep_history:
+            summary.history.append(stats)
+        if on_step:
+            on_step(stats)
+
     for k in range(1, frame_count + 1):
-        target = k * frame_dt
-        while target - solver.time > 1e-12 * max(target, 1.0):
-            remaining = target - solver.time
-            dt = solver.next_time_step()
-            dt = remaining / math.ceil(remaining / dt - 1e-9)
-            stats = solver.step(dt)
-            summary.steps += 1
-            summary.cg_iterations += stats.cg_iterations
-            summary.cg_unconverged_steps += int(not stats.cg_converged)
-            if keep_history:
-                summary.history.append(stats)
-            if on_step:
-                on_step(stats)
-        solver.time = target  # remove round-off accumulated over the steps of this frame
+        solver.advance_to(k * frame_dt, count)
         if on_frame:
             on_frame(solver, k)
         summary.frames += 1

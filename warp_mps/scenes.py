@@ -49,6 +49,21 @@ class Scene:
         return int((self.kinds == FLUID).sum())
 
 
+def _check_extents(options, l0: float, dim: int) -> None:
+    """Every extent of a scene's options [m] in (0, 100] and at least two particle spacings (depth: 3D only)."""
+    for f in dataclasses.fields(options):
+        value = getattr(options, f.name)
+        _check_range(f.name, value, 0.0, 100.0, open_lo=True)
+        if (f.name != "depth" or dim == 3) and value < 2 * l0:
+            raise ParameterError(f"{f.name} = {value!r}: must be >= 2 particle spacings ({2 * l0:g} m)")
+
+
+def _check_fits(options, inner: str, outer: str, hint: str = "") -> None:
+    a, b = getattr(options, inner), getattr(options, outer)
+    if a > b:
+        raise ParameterError(f"{inner} = {a!r}: must be <= {outer} = {b!r}{hint}")
+
+
 @dataclass(frozen=True, kw_only=True)
 class DamBreakOptions:
     """Collapse of a water column (paper 4.1; Koshizuka & Oka 1996; Martin & Moyce 1952) [m]."""
@@ -65,19 +80,9 @@ class DamBreakOptions:
     """3D only: inner tank depth (z), filled by the column."""
 
     def validate(self, l0: float, dim: int) -> None:
-        for f in dataclasses.fields(self):
-            _check_range(f.name, getattr(self, f.name), 0.0, 100.0, open_lo=True)
-        for name in ("column_width", "column_height", "tank_width", "tank_height") + (("depth",) if dim == 3 else ()):
-            if getattr(self, name) < 2 * l0:
-                raise ParameterError(f"{name} = {getattr(self, name)!r}: must be >= 2 particle spacings ({2 * l0:g} m)")
-        if self.column_width > self.tank_width:
-            raise ParameterError(
-                f"column_width = {self.column_width!r}: must be <= tank_width = {self.tank_width!r} (tank too small)"
-            )
-        if self.column_height > self.tank_height:
-            raise ParameterError(
-                f"column_height = {self.column_height!r}: must be <= tank_height = {self.tank_height!r}"
-            )
+        _check_extents(self, l0, dim)
+        _check_fits(self, "column_width", "tank_width", " (tank too small)")
+        _check_fits(self, "column_height", "tank_height")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -94,13 +99,8 @@ class StillWaterOptions:
     """3D only: inner tank depth (z)."""
 
     def validate(self, l0: float, dim: int) -> None:
-        for f in dataclasses.fields(self):
-            _check_range(f.name, getattr(self, f.name), 0.0, 100.0, open_lo=True)
-        for name in ("water_depth", "tank_width", "tank_height") + (("depth",) if dim == 3 else ()):
-            if getattr(self, name) < 2 * l0:
-                raise ParameterError(f"{name} = {getattr(self, name)!r}: must be >= 2 particle spacings ({2 * l0:g} m)")
-        if self.water_depth > self.tank_height:
-            raise ParameterError(f"water_depth = {self.water_depth!r}: must be <= tank_height = {self.tank_height!r}")
+        _check_extents(self, l0, dim)
+        _check_fits(self, "water_depth", "tank_height")
 
 
 def _cell_centres(extent: np.ndarray, l0: float) -> np.ndarray:

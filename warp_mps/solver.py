@@ -152,6 +152,21 @@ class MPSSolver:
             dt = min(dt, 0.2 * p.particle_spacing**2 / p.kinematic_viscosity)  # explicit diffusion limit
         return dt
 
+    def advance_to(self, target_time: float, on_step=None) -> StepStats | None:
+        """Step until `target_time` [s], shortening the steps evenly so the last one lands on it exactly,
+        never with a sliver of a step (a tiny dt would inflate the 1/dt^2 source of eq. 10 and the velocity
+        correction). Calls on_step(stats) after each step; returns the last step's stats."""
+        stats = None
+        while target_time - self.time > 1e-12 * max(target_time, 1.0):
+            remaining = target_time - self.time
+            dt = self.next_time_step()
+            stats = self.step(remaining / math.ceil(remaining / dt - 1e-9))
+            if on_step:
+                on_step(stats)
+        if abs(target_time - self.time) <= 1e-9 * max(target_time, 1.0):
+            self.time = target_time  # drop the round-off accumulated over the steps
+        return stats
+
     def step(self, dt: float | None = None) -> StepStats:
         """Advance one step of the semi-implicit algorithm (Fig. 4); raise SimulationDiverged on failure."""
         dt = self.next_time_step() if dt is None else dt
