@@ -12,7 +12,16 @@ from .diagnostics import reduce_step_health
 from .explicit import apply_viscosity_and_gravity
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
-from .pcg import compute_alpha, compute_beta, init_scalars, residual, start_iteration, update_direction, update_solution
+from .pcg import (
+    compute_alpha,
+    compute_beta,
+    init_scalars,
+    residual,
+    start_iteration,
+    update_direction,
+    update_running,
+    update_solution,
+)
 from .pressure import (
     assemble_pressure_system,
     clamp_negative_pressure,
@@ -48,6 +57,7 @@ __all__ = [
     "residual",
     "start_iteration",
     "update_direction",
+    "update_running",
     "update_solution",
     "weight",
 ]

@@ -129,3 +129,12 @@ def update_direction(
         return
     i = wp.tid()
     p[i] = z[i] + scalars[4] * p[i]
+
+
+@wp.kernel
+def update_running(status: wp.array[wp.int32], running: wp.array[wp.int32]):
+    """running[0] = 1 while the CG has not stopped: the condition of a device-side loop (wp.capture_while)."""
+    flag = int(0)
+    if status[0] == 0:
+        flag = 1
+    running[0] = flag

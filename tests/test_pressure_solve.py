@@ -195,7 +195,7 @@ def test_pcg_host_reads(device, check_every):
     # after convergence are no-ops: the count and the solution do not depend on check_every, and the host
     # waits once per batch, ceil(iterations / check_every) times (+1 only if the warm start already met
     # the tolerance: 0 iterations, one batch of no-ops, one read).
-    solver = assembled("still_water-2d", device, cg_check_every=check_every)
+    solver = assembled("still_water-2d", device, cg_check_every=check_every, cg_graph="batch")
     _, _, _, x_all, iterations, _, converged = solve_and_compare(solver)
     reads = solver.pcg.last.host_reads
     expected = math.ceil(iterations / check_every)
@@ -246,3 +246,19 @@ def test_pcg_zero_rhs_gives_zero_pressure(device):
     if result.converged:
         # ||x|| <= ||A^-1|| ||A x|| and A x ~ r: a converged answer to b = 0 is 0 up to round-off of x0.
         assert np.abs(x).max() <= 1e-3 * x0.max(), f"converged, but max |P| = {np.abs(x).max():.3g} Pa"
+
+
+@pytest.mark.parametrize("graph", ["none", "batch", "while"])
+def test_pcg_graph_modes_agree(device, graph):
+    # The three ways of driving the iterations launch the same kernels in the same order, so the iteration
+    # count and the solution are bit-identical; "while" keeps the loop on the device: one host read per solve.
+    solver = assembled("still_water-2d", device, cg_graph=graph)
+    iterations, _, converged = solver._solve_pressure()
+    x = solver.pcg.x.numpy().copy()
+    reference = assembled("still_water-2d", device, cg_graph="none")
+    iterations_ref, _, _ = reference._solve_pressure()
+    assert converged
+    assert iterations == iterations_ref
+    np.testing.assert_array_equal(x, reference.pcg.x.numpy())
+    if graph == "while":
+        assert solver.pcg.last.host_reads == 1

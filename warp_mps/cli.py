@@ -24,6 +24,8 @@ def _coerce(name: str, text: str, kind) -> typing.Any:
             raise ValueError
         if kind is int:
             return int(text)
+        if kind is str:
+            return text
         return float(text)
     except ValueError:
         raise ParameterError(f"--set {name}={text}: expected a value of type {kind.__name__}") from None
@@ -32,7 +34,7 @@ def _coerce(name: str, text: str, kind) -> typing.Any:
 def parse_set_options(scene: str, items: list[str]) -> tuple[dict, dict]:
     """Split `--set KEY=VALUE` items into (MPSParams fields, scene options), typed; unknown keys refused."""
     param_types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
-    type_of = {"float": float, "int": int, "bool": bool}
+    type_of = {"float": float, "int": int, "bool": bool, "str": str}
     scene_keys = scene_option_names(scene)
     params, options = {}, {}
     for item in items:

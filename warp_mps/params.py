@@ -76,6 +76,10 @@ class MPSParams:
     """Iteration cap of the pressure CG."""
     cg_check_every: int = 8
     """CG iterations launched between host reads of the convergence flag."""
+    cg_graph: str = "auto"
+    """How the CG iterations are driven (warp_mps.pcg): "none", "batch" (a captured graph of cg_check_every
+    iterations), "while" (the whole loop on the device, one host read per solve), or "auto": "while" on
+    CUDA, "batch" on the CPU."""
     cg_fail_on_cap: bool = False
     """True: a CG stopped by the cap (not the tolerance) is an error; False: it is counted in the step stats."""
     relaxation: float = 0.2
@@ -116,6 +120,8 @@ class MPSParams:
         _check_range("cg_tolerance", self.cg_tolerance, 0.0, 0.1, open_lo=True)
         _check_range("cg_max_iterations", self.cg_max_iterations, 1, 10**7)
         _check_range("cg_check_every", self.cg_check_every, 1, 10**4)
+        if self.cg_graph not in ("auto", "none", "batch", "while"):
+            raise ParameterError(f"cg_graph = {self.cg_graph!r}: allowed values are auto, none, batch, while")
         _check_range("relaxation", self.relaxation, 0.0, 2.0, open_lo=True)
         _check_range("compressibility", self.compressibility, 0.0, 1.0e-3)
         _check_range("collision_distance", self.collision_distance, 0.0, 1.0, open_lo=True)

@@ -1,22 +1,33 @@
 """Jacobi-preconditioned CG for the pressure Poisson equation (eq. 10), resident on the device.
 
-Every scalar (alpha, beta, dots, the convergence flag) stays on the device: the host reads the flag
-once per `check_every` iterations, and iterations launched after convergence are no-ops, so the
-iteration count is exact. Measured against warp.optim.linear.cg (see docs/benchmarks.md).
+Every scalar (alpha, beta, dots, the stop flag) stays on the device and iterations launched after the
+device has stopped are no-ops, so the iteration count is exact whatever the batching. Three ways to
+drive the iterations (`graph`):
+
+- "none": launch each kernel from Python; the host reads the flag every `check_every` iterations.
+- "batch": the same, with a batch of `check_every` iterations captured once as a graph and replayed
+  (CPU and CUDA): launch overhead drops from ~9 launches per iteration to one replay per batch.
+- "while": the whole loop in one graph with a device-side condition (wp.capture_while, a CUDA
+  conditional node; on the CPU a recorded loop): one host read per solve.
+
+Measured against warp.optim.linear.cg in docs/benchmarks.md.
 """
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 
 import warp as wp
 
 from . import kernels as K
 
-__all__ = ["JacobiPCG", "PCGResult"]
+__all__ = ["JacobiPCG", "PCGResult", "GRAPH_MODES"]
 
+log = logging.getLogger(__name__)
 
 STOP_REASONS = {1: "converged", 2: "iteration cap", 3: "breakdown (p.Ap <= 0)"}
+GRAPH_MODES = ("none", "batch", "while")
 
 
 @dataclass
@@ -32,17 +43,16 @@ class PCGResult:
     def __iter__(self):
         return iter((self.iterations, self.relative_residual, self.converged))
 
-    def __post_init__(self):
-        if self.stop_reason not in STOP_REASONS.values():
-            raise ValueError(f"unknown CG stop reason {self.stop_reason!r}")
-
 
 class JacobiPCG:
     """Work vectors for systems of a fixed size n; `solve` takes the matrix of kernels.pressure."""
 
-    def __init__(self, n: int, *, device):
+    def __init__(self, n: int, *, device, graph: str = "none"):
+        if graph not in GRAPH_MODES:
+            raise ValueError(f"graph = {graph!r}: allowed values are {', '.join(GRAPH_MODES)}")
         self.n = n
         self.device = device
+        self.graph = graph
         self.x = wp.zeros(n, dtype=float, device=device)
         self.r = wp.zeros_like(self.x)
         self.z = wp.zeros_like(self.x)
@@ -51,7 +61,9 @@ class JacobiPCG:
         self.dots = wp.zeros(4, dtype=float, device=device)
         self.scalars = wp.zeros(6, dtype=float, device=device)
         self.status = wp.zeros(3, dtype=wp.int32, device=device)
+        self.running = wp.zeros(1, dtype=wp.int32, device=device)
         self._dot_views = [self.dots[k : k + 1] for k in range(4)]
+        self._graphs: dict = {}
         self.last: PCGResult | None = None
 
     def _dot(self, a, b, slot: int) -> None:
@@ -70,10 +82,13 @@ class JacobiPCG:
         max_iterations: int,
         check_every: int,
     ) -> PCGResult:
-        """Solve A x = rhs from the initial guess already in self.x; the solution is left in self.x."""
+        """Solve A x = rhs from the initial guess already in self.x; the solution is left in self.x.
+
+        The matrix arrays must be the same objects from call to call for the graphs to be reused.
+        """
         n, dev = self.n, self.device
-        matrix = [neighbors, neighbor_counts, off_diagonal, diagonal]
-        self.status.zero_()  # done = 0 so the first mat-vec runs
+        matrix = (neighbors, neighbor_counts, off_diagonal, diagonal)
+        self.status.zero_()  # running, so the first mat-vec runs
         wp.launch(
             K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.x, self.status], outputs=[self.q], device=dev
         )
@@ -90,17 +105,26 @@ class JacobiPCG:
             device=dev,
         )
         host_reads = 0
-        launched = 0
-        while True:
-            for _ in range(check_every):
-                self._iterate(matrix, inv_diagonal)
-            launched += check_every
+        graph = self._graph_or_fallback(matrix, inv_diagonal, check_every)
+        if self.graph == "while":
+            wp.launch(K.update_running, dim=1, inputs=[self.status], outputs=[self.running], device=dev)
+            wp.capture_launch(graph)
             status = self.status.numpy()
-            host_reads += 1
-            if status[0] != 0 or launched >= max_iterations:
-                break
+            host_reads = 1
+        else:
+            batch = graph
+            launched = 0
+            while True:
+                if batch is not None:
+                    wp.capture_launch(batch)
+                else:
+                    self._iterations(matrix, inv_diagonal, check_every)
+                launched += check_every
+                status = self.status.numpy()
+                host_reads += 1
+                if status[0] != 0 or launched >= max_iterations:
+                    break
         scalars = self.scalars.numpy()
-        iterations = int(status[1])
         reference = float(scalars[2])
         rr = float(scalars[1])
         if reference > 0.0:
@@ -108,24 +132,55 @@ class JacobiPCG:
         else:
             rel = 0.0 if rr == 0.0 else float("inf")  # b = 0 and r0 = 0: exact at once
         reason = STOP_REASONS.get(int(status[0]), "iteration cap")
-        self.last = PCGResult(iterations, rel, reason == "converged", reason, host_reads)
+        self.last = PCGResult(int(status[1]), rel, reason == "converged", reason, host_reads)
         return self.last
 
-    def _iterate(self, matrix, inv_diagonal) -> None:
+    def _graph(self, mode: str, matrix, inv_diagonal, check_every: int):
+        """The captured batch of iterations, or the whole device-side loop, built once per matrix arrays."""
+        key = (mode, check_every, id(inv_diagonal), *(id(a) for a in matrix))
+        graph = self._graphs.get(key)
+        if graph is None:
+            with wp.ScopedCapture(device=self.device, force_module_load=True) as capture:
+                if mode == "while":
+                    wp.capture_while(
+                        self.running, lambda: self._iterations(matrix, inv_diagonal, check_every, track_running=True)
+                    )
+                else:
+                    self._iterations(matrix, inv_diagonal, check_every)
+            graph = capture.graph
+            self._graphs[key] = graph
+        return graph
+
+    def _graph_or_fallback(self, matrix, inv_diagonal, check_every: int):
+        """The graph of self.graph's mode; a capture the device cannot do (e.g. no conditional nodes before
+        CUDA 12.4) drops to the next simpler mode, once, with a warning."""
+        while self.graph != "none":
+            try:
+                return self._graph(self.graph, matrix, inv_diagonal, check_every)
+            except Exception as err:  # noqa: BLE001 - any capture failure: run uncaptured rather than stop
+                simpler = "batch" if self.graph == "while" else "none"
+                log.warning("CG graph mode %r unavailable on %s (%s): using %r", self.graph, self.device, err, simpler)
+                self.graph = simpler
+        return None
+
+    def _iterations(self, matrix, inv_diagonal, count: int, *, track_running: bool = False) -> None:
         n, dev = self.n, self.device
-        wp.launch(
-            K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.p, self.status], outputs=[self.q], device=dev
-        )
-        self._dot(self.p, self.q, 0)
-        wp.launch(K.compute_alpha, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)
-        wp.launch(
-            K.update_solution,
-            dim=n,
-            inputs=[self.scalars, self.status, self.p, self.q, inv_diagonal],
-            outputs=[self.x, self.r, self.z],
-            device=dev,
-        )
-        self._dot(self.r, self.z, 1)
-        self._dot(self.r, self.r, 2)
-        wp.launch(K.compute_beta, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)
-        wp.launch(K.update_direction, dim=n, inputs=[self.scalars, self.status, self.z, self.p], device=dev)
+        for _ in range(count):
+            wp.launch(
+                K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.p, self.status], outputs=[self.q], device=dev
+            )
+            self._dot(self.p, self.q, 0)
+            wp.launch(K.compute_alpha, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)
+            wp.launch(
+                K.update_solution,
+                dim=n,
+                inputs=[self.scalars, self.status, self.p, self.q, inv_diagonal],
+                outputs=[self.x, self.r, self.z],
+                device=dev,
+            )
+            self._dot(self.r, self.z, 1)
+            self._dot(self.r, self.r, 2)
+            wp.launch(K.compute_beta, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)
+            wp.launch(K.update_direction, dim=n, inputs=[self.scalars, self.status, self.z, self.p], device=dev)
+        if track_running:
+            wp.launch(K.update_running, dim=1, inputs=[self.status], outputs=[self.running], device=dev)

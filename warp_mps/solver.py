@@ -86,7 +86,10 @@ class MPSSolver:
         self.diagonal = wp.zeros(n, dtype=float, device=d)
         self.inv_diagonal = wp.zeros(n, dtype=float, device=d)
         self.rhs = wp.zeros(n, dtype=float, device=d)
-        self.pcg = JacobiPCG(n, device=d)
+        graph = params.cg_graph
+        if graph == "auto":
+            graph = "while" if d.is_cuda else "batch"
+        self.pcg = JacobiPCG(n, device=d, graph=graph)
 
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
