@@ -156,6 +156,15 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", metavar="KEY=VALUE", help="scene option or MPSParams field")
     run.add_argument("--quiet", action="store_true")
     run.add_argument("--verbose", action="store_true", help="Warp's module-load messages")
+    bench = sub.add_parser(
+        "bench", help="time each stage of the step", formatter_class=argparse.ArgumentDefaultsHelpFormatter
+    )
+    bench.add_argument("--device", default=None)
+    bench.add_argument("--dim", type=int, default=2, choices=(2, 3))
+    bench.add_argument("--particle-count", type=int, nargs="+", default=[1000, 10000], help="approximate sizes")
+    bench.add_argument("--repeat", type=int, default=10)
+    bench.add_argument("--json", default=None, help="write the full report here")
+    bench.add_argument("--quiet", action="store_true")
     val = sub.add_parser(
         "validate",
         help="dam break vs Martin & Moyce, still-water pressure (docs/validation.md)",
@@ -175,6 +184,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if args.command == "run":
             return _run(args)
+        if args.command == "bench":
+            from .bench import bench
+
+            return bench(args)
         if args.command == "validate":
             from .validate_cli import validate
 

@@ -86,24 +86,9 @@ class JacobiPCG:
 
         The matrix arrays must be the same objects from call to call for the graphs to be reused.
         """
-        n, dev = self.n, self.device
         matrix = (neighbors, neighbor_counts, off_diagonal, diagonal)
-        self.status.zero_()  # running, so the first mat-vec runs
-        wp.launch(
-            K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.x, self.status], outputs=[self.q], device=dev
-        )
-        wp.launch(K.residual, dim=n, inputs=[rhs, self.q], outputs=[self.r], device=dev)
-        wp.launch(K.start_iteration, dim=n, inputs=[self.r, inv_diagonal], outputs=[self.z, self.p], device=dev)
-        self._dot(self.r, self.z, 1)
-        self._dot(self.r, self.r, 2)
-        self._dot(rhs, rhs, 3)
-        wp.launch(
-            K.init_scalars,
-            dim=1,
-            inputs=[self.dots, tolerance, max_iterations],
-            outputs=[self.scalars, self.status],
-            device=dev,
-        )
+        self.start(matrix, inv_diagonal, rhs, tolerance=tolerance, max_iterations=max_iterations)
+        dev = self.device
         host_reads = 0
         graph = self._graph_or_fallback(matrix, inv_diagonal, check_every)
         if self.graph == "while":
@@ -134,6 +119,26 @@ class JacobiPCG:
         reason = STOP_REASONS.get(int(status[0]), "iteration cap")
         self.last = PCGResult(int(status[1]), rel, reason == "converged", reason, host_reads)
         return self.last
+
+    def start(self, matrix, inv_diagonal, rhs, *, tolerance: float, max_iterations: int) -> None:
+        """r = b - A x, z = M^-1 r, p = z and the scalars, from the guess in self.x (no host read)."""
+        n, dev = self.n, self.device
+        self.status.zero_()  # running, so the first mat-vec runs
+        wp.launch(
+            K.multiply_pressure_matrix, dim=n, inputs=[*matrix, self.x, self.status], outputs=[self.q], device=dev
+        )
+        wp.launch(K.residual, dim=n, inputs=[rhs, self.q], outputs=[self.r], device=dev)
+        wp.launch(K.start_iteration, dim=n, inputs=[self.r, inv_diagonal], outputs=[self.z, self.p], device=dev)
+        self._dot(self.r, self.z, 1)
+        self._dot(self.r, self.r, 2)
+        self._dot(rhs, rhs, 3)
+        wp.launch(
+            K.init_scalars,
+            dim=1,
+            inputs=[self.dots, tolerance, max_iterations],
+            outputs=[self.scalars, self.status],
+            device=dev,
+        )
 
     def _graph(self, mode: str, matrix, inv_diagonal, check_every: int):
         """The captured batch of iterations, or the whole device-side loop, built once per matrix arrays."""
