@@ -31,17 +31,21 @@ def assemble_pressure_system(
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
     inv_dt2: float,
+    matrix_columns: wp.array2d[wp.int32],
+    matrix_counts: wp.array[wp.int32],
     off_diagonal: wp.array2d[float],
     diagonal: wp.array[float],
     inv_diagonal: wp.array[float],
     rhs: wp.array[float],
 ):
-    """Fill row i of eq. 10 (see the module docstring) and the Jacobi preconditioner 1 / A_ii."""
+    """Fill row i of eq. 10 (see the module docstring) and the Jacobi preconditioner 1 / A_ii.
+
+    The off-diagonal entries are stored compactly (only unknown neighbours inside r_e): the mat-vec,
+    which runs every CG iteration, reads ~2/3 of the neighbour-list slots in 2D and skips dummies.
+    """
     i = wp.tid()
-    count = neighbor_counts[i]
     if not is_unknown(kinds[i], free_surface[i]):
-        for k in range(count):
-            off_diagonal[i, k] = 0.0
+        matrix_counts[i] = 0
         diagonal[i] = 1.0
         inv_diagonal[i] = 1.0
         rhs[i] = 0.0
@@ -49,15 +53,19 @@ def assemble_pressure_system(
     xi = positions[i]
     coef = 2.0 * float(c.dim) / (c.lambda_laplacian * c.n0_laplacian)
     a_ii = float(0.0)
-    for k in range(count):
+    stored = int(0)
+    for k in range(neighbor_counts[i]):
         j = neighbors[i, k]
-        a_ij = float(0.0)
         if kinds[j] != DUMMY:
-            a = coef * weight(wp.length(positions[j] - xi), c.radius_laplacian)
-            a_ii += a
-            if free_surface[j] == wp.uint8(0):
-                a_ij = -a
-        off_diagonal[i, k] = a_ij
+            w = weight(wp.length(positions[j] - xi), c.radius_laplacian)
+            if w > 0.0:
+                a = coef * w
+                a_ii += a
+                if free_surface[j] == wp.uint8(0):
+                    matrix_columns[i, stored] = j
+                    off_diagonal[i, stored] = -a
+                    stored += 1
+    matrix_counts[i] = stored
     a_ii += c.compressibility * c.density * inv_dt2
     if a_ii <= 0.0:  # no solved neighbour at all: keep the row regular, P = 0
         a_ii = 1.0
@@ -71,21 +79,21 @@ def assemble_pressure_system(
 
 @wp.kernel
 def multiply_pressure_matrix(
-    neighbors: wp.array2d[wp.int32],
-    neighbor_counts: wp.array[wp.int32],
+    matrix_columns: wp.array2d[wp.int32],
+    matrix_counts: wp.array[wp.int32],
     off_diagonal: wp.array2d[float],
     diagonal: wp.array[float],
     x: wp.array[float],
     done: wp.array[wp.int32],
     y: wp.array[float],
 ):
-    """y = A x over the stored neighbour list; a no-op once the CG has converged (done[0] != 0)."""
+    """y = A x over the compact rows; a no-op once the CG has stopped (done[0] != 0)."""
     if done[0] != 0:
         return
     i = wp.tid()
     s = diagonal[i] * x[i]
-    for k in range(neighbor_counts[i]):
-        s += off_diagonal[i, k] * x[neighbors[i, k]]
+    for k in range(matrix_counts[i]):
+        s += off_diagonal[i, k] * x[matrix_columns[i, k]]
     y[i] = s
 
 

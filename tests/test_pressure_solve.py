@@ -60,8 +60,8 @@ def export_system(solver: MPSSolver) -> tuple[sp.csr_matrix, np.ndarray, np.ndar
     unknown's off-diagonal entries only name unknowns (a known P_j = 0 moves nothing to b).
     """
     n = solver.particle_count
-    nb = solver.neighbors.numpy()
-    counts = solver.neighbor_counts.numpy()
+    nb = solver.matrix_columns.numpy()
+    counts = solver.matrix_counts.numpy()
     off = solver.off_diagonal.numpy().astype(np.float64)
     diag = solver.diagonal.numpy().astype(np.float64)
     rhs = solver.rhs.numpy().astype(np.float64)
@@ -231,8 +231,8 @@ def test_pcg_zero_rhs_gives_zero_pressure(device):
     solver.pcg.x.assign(x0)
     p = solver.params
     result = solver.pcg.solve(
-        solver.neighbors,
-        solver.neighbor_counts,
+        solver.matrix_columns,
+        solver.matrix_counts,
         solver.off_diagonal,
         solver.diagonal,
         solver.inv_diagonal,

@@ -36,8 +36,8 @@ s._detect_free_surface()
 s._assemble_pressure(dt)
 
 # the same matrix as BSR (1x1 blocks) from the neighbour-list slots
-nbr = s.neighbors.numpy()
-cnt = s.neighbor_counts.numpy()
+nbr = s.matrix_columns.numpy()
+cnt = s.matrix_counts.numpy()
 off = s.off_diagonal.numpy()
 n = s.particle_count
 rows = np.repeat(np.arange(n), cnt)
@@ -63,8 +63,8 @@ b = s.rhs
 def own():
     s.pcg.x.zero_()
     r = s.pcg.solve(
-        s.neighbors,
-        s.neighbor_counts,
+        s.matrix_columns,
+        s.matrix_counts,
         s.off_diagonal,
         s.diagonal,
         s.inv_diagonal,

@@ -94,7 +94,7 @@ def benchmark_state(
         "gradient": int((dist < p.radius_gradient * l0).sum()),
     }
     pcg = s.pcg
-    matrix = (s.neighbors, s.neighbor_counts, s.off_diagonal, s.diagonal)
+    matrix = (s.matrix_columns, s.matrix_counts, s.off_diagonal, s.diagonal)
 
     def cg_solve():
         wp.launch(

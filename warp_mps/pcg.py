@@ -71,8 +71,8 @@ class JacobiPCG:
 
     def solve(
         self,
-        neighbors,
-        neighbor_counts,
+        matrix_columns,
+        matrix_counts,
         off_diagonal,
         diagonal,
         inv_diagonal,
@@ -86,7 +86,7 @@ class JacobiPCG:
 
         The matrix arrays must be the same objects from call to call for the graphs to be reused.
         """
-        matrix = (neighbors, neighbor_counts, off_diagonal, diagonal)
+        matrix = (matrix_columns, matrix_counts, off_diagonal, diagonal)
         self.start(matrix, inv_diagonal, rhs, tolerance=tolerance, max_iterations=max_iterations)
         dev = self.device
         host_reads = 0

@@ -81,7 +81,9 @@ class MPSSolver:
         self.neighbor_counts = wp.zeros(n, dtype=wp.int32, device=d)
         self.grid = wp.HashGrid(*self._grid_dims(), device=d)
 
-        # Pressure system (eq. 10): off-diagonals in the neighbour-list slots.
+        # Pressure system (eq. 10): compact rows (unknown neighbours inside r_e), at most the list's slots.
+        self.matrix_columns = wp.zeros((n, self.max_neighbors), dtype=wp.int32, device=d)
+        self.matrix_counts = wp.zeros(n, dtype=wp.int32, device=d)
         self.off_diagonal = wp.zeros((n, self.max_neighbors), dtype=float, device=d)
         self.diagonal = wp.zeros(n, dtype=float, device=d)
         self.inv_diagonal = wp.zeros(n, dtype=float, device=d)
@@ -269,7 +271,14 @@ class MPSSolver:
                 self.neighbor_counts,
                 1.0 / (dt * dt),
             ],
-            outputs=[self.off_diagonal, self.diagonal, self.inv_diagonal, self.rhs],
+            outputs=[
+                self.matrix_columns,
+                self.matrix_counts,
+                self.off_diagonal,
+                self.diagonal,
+                self.inv_diagonal,
+                self.rhs,
+            ],
             device=self.device,
         )
         wp.launch(
@@ -283,8 +292,8 @@ class MPSSolver:
     def _solve_pressure(self) -> tuple[int, float, bool]:
         p = self.params
         result = self.pcg.solve(
-            self.neighbors,
-            self.neighbor_counts,
+            self.matrix_columns,
+            self.matrix_counts,
             self.off_diagonal,
             self.diagonal,
             self.inv_diagonal,
