@@ -7,6 +7,7 @@ import dataclasses
 import logging
 import sys
 import typing
+from pathlib import Path
 
 from .params import PRESETS, MPSParams, ParameterError
 from .scenes import SCENES, scene_option_names
@@ -70,29 +71,62 @@ def _run(args) -> int:
         base["particle_spacing"] = args.particle_spacing
     params = MPSParams(dim=args.dim, **base)
     scene = build_scene(args.scene, params, **options)
+    if args.usd_surface and not args.usd:
+        raise ParameterError("--usd-surface: needs --usd PATH")
+    if args.usd_surface and params.dim != 3:
+        raise ParameterError(f"--usd-surface: the surface mesh needs a 3D run (--dim 3), this one is {params.dim}D")
+    restart = None
+    if args.restart_from:
+        from .restart import load_restart
+
+        restart = load_restart(args.restart_from, scene=scene, params=params)
+        if restart.time >= args.end_time - 1e-12:
+            raise ParameterError(
+                f"--end-time {args.end_time:g}: the restart file {args.restart_from} ends at t = {restart.time:g} s; "
+                "the end time must be later"
+            )
     wp.config.log_level = wp.LOG_INFO if args.verbose else wp.LOG_WARNING
     wp.init()
     solver = MPSSolver(scene, params, device=args.device)
+    append = False
+    if restart is not None:
+        from .restart import restore_solver
+
+        restore_solver(solver, restart)
+        append = bool(args.h5) and Path(args.h5).resolve() == Path(args.restart_from).resolve()
     writers = []
     if args.h5:
-        writers.append(("h5", H5PartWriter(args.h5, scene=scene, params=params, device=str(solver.device))))
+        writers.append(
+            ("h5", H5PartWriter(args.h5, scene=scene, params=params, device=str(solver.device), append=append))
+        )
     if args.usd:
         from .usd_stage import UsdStageWriter
 
-        writers.append(("usd", UsdStageWriter(args.usd, scene=scene, params=params, fps=1.0 / args.frame_dt)))
+        usd = UsdStageWriter(
+            args.usd,
+            scene=scene,
+            params=params,
+            fps=1.0 / args.frame_dt,
+            color_by=args.usd_color,
+            surface_mesh=args.usd_surface,
+            device=solver.device,
+        )
+        writers.append(("usd", usd))
 
-    last_frame = {"time": None}
+    last_frame = {"time": None, "first": True}
 
     def on_frame(s, k):
         last_frame["time"] = s.time
+        first, last_frame["first"] = last_frame["first"], False
         if not writers:
             return
         snap = s.snapshot()
         for kind, w in writers:
             if kind == "h5":
-                w.write_frame(snap, time=s.time, step=s.step_index)
+                if not (first and append):  # the restart frame is already the file's last
+                    w.write_frame(snap, time=s.time, step=s.step_index, attrs={"last_max_speed": s._last_max_speed})
             else:
-                w.write_frame(snap, time=s.time)
+                w.write_frame(snap, time=s.time, frame=k)
 
     bar = tqdm(
         total=args.end_time,
@@ -140,6 +174,21 @@ def _run(args) -> int:
     return 0
 
 
+def _preview(args) -> int:
+    from .preview import draw_frames
+
+    frames = []
+    for item in args.frame or ["-1"]:
+        for text in item.split(","):
+            try:
+                frames.append(int(text))
+            except ValueError:
+                raise ParameterError(f"--frame {text!r}: expected an integer frame index") from None
+    png = draw_frames(args.file, frames, args.png, color=args.color)
+    print(f"wrote {png}", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m warp_mps", description="MPS (Koshizuka & Oka) on NVIDIA Warp")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -152,6 +201,17 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--frame-dt", type=float, default=0.02, help="simulated time between frames [s]")
     run.add_argument("--h5", default=None, help="HDF5 (H5Part) output path")
     run.add_argument("--usd", default=None, help="USD stage output path (.usd binary, .usda text)")
+    run.add_argument("--usd-color", default="speed", choices=("speed", "pressure"), help="field of displayColor")
+    run.add_argument(
+        "--usd-surface", action="store_true", help="3D: also a free-surface mesh per frame in the USD stage"
+    )
+    run.add_argument(
+        "--restart-from",
+        default=None,
+        metavar="H5",
+        help="continue from the last frame of this HDF5 file (same scene and parameters); "
+        "--h5 naming the same file appends to it",
+    )
     run.add_argument("--preset", default="default", choices=sorted(PRESETS), help="parameter set")
     run.add_argument("--set", action="append", metavar="KEY=VALUE", help="scene option or MPSParams field")
     run.add_argument("--quiet", action="store_true")
@@ -165,6 +225,21 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--repeat", type=int, default=10)
     bench.add_argument("--json", default=None, help="write the full report here")
     bench.add_argument("--quiet", action="store_true")
+    pre = sub.add_parser(
+        "preview",
+        help="draw frames of an HDF5 or USD output to a PNG",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    pre.add_argument("file", help="run output: .h5 (H5Part) or .usd/.usdc/.usda")
+    pre.add_argument(
+        "--frame",
+        action="append",
+        metavar="K[,K...]",
+        help="frame index, negative from the end (-1: last); a comma list or repeated for several panels "
+        "(default: -1)",
+    )
+    pre.add_argument("--png", required=True, help="output image")
+    pre.add_argument("--color", default="pressure", choices=("pressure", "speed", "number_density"))
     val = sub.add_parser(
         "validate",
         help="dam break vs Martin & Moyce, still-water pressure (docs/validation.md)",
@@ -188,6 +263,8 @@ def main(argv: list[str] | None = None) -> int:
             from .bench import bench
 
             return bench(args)
+        if args.command == "preview":
+            return _preview(args)
         if args.command == "validate":
             from .validate_cli import validate
 

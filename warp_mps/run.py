@@ -37,8 +37,14 @@ def simulate(
     on_frame: Callable[[MPSSolver, int], None] | None = None,
     on_step: Callable[[StepStats], None] | None = None,
     keep_history: bool = False,
+    write_first_frame: bool = True,
 ) -> RunSummary:
     """Advance `solver` to `end_time` [s]; call on_frame(solver, k) at t = k frame_dt (k = 0 first).
+
+    A solver restored at t0 > 0 (warp_mps.restart) continues from there: its first frame is k0 = t0 /
+    frame_dt when t0 lies on this run's frame grid (so the frame times, and hence the steps, are those
+    of an uninterrupted run), else frames fall at t0 + j frame_dt numbered k0 = round(t0 / frame_dt) + j.
+    `write_first_frame=False` skips the call for the starting state (a restart appending to its file).
 
     Frames fall exactly on their times (MPSSolver.advance_to). A SimulationDiverged from a step
     propagates after the frames before it are written.
@@ -47,14 +53,23 @@ def simulate(
         raise ValueError(f"end_time = {end_time!r}: must be a positive number of seconds")
     if not (0.0 < frame_dt <= end_time):
         raise ValueError(f"frame_dt = {frame_dt!r}: allowed range is (0, end_time = {end_time:g}]")
+    t0 = solver.time
+    if t0 >= end_time - 1e-12 * max(end_time, 1.0):
+        raise ValueError(f"end_time = {end_time!r}: must be later than the start time {t0:g} s")
     summary = RunSummary()
-    frame_count = int(math.floor(end_time / frame_dt + 1e-9))
+    first = round(t0 / frame_dt)
+    if abs(first * frame_dt - t0) <= 1e-9 * max(t0, 1.0):
+        last = int(math.floor(end_time / frame_dt + 1e-9))
+        targets = [(k, k * frame_dt) for k in range(first + 1, last + 1)]
+    else:
+        count = int(math.floor((end_time - t0) / frame_dt + 1e-9))
+        targets = [(first + j, t0 + j * frame_dt) for j in range(1, count + 1)]
     start = wallclock.perf_counter()
-    if on_frame:
-        on_frame(solver, 0)
-    summary.frames = 1
+    if on_frame and write_first_frame:
+        on_frame(solver, first)
+    summary.frames = int(write_first_frame)
 
-    def count(stats: StepStats) -> None:
+    def count_step(stats: StepStats) -> None:
         summary.steps += 1
         summary.cg_iterations += stats.cg_iterations
         summary.cg_unconverged_steps += int(not stats.cg_converged)
@@ -63,8 +78,8 @@ def simulate(
         if on_step:
             on_step(stats)
 
-    for k in range(1, frame_count + 1):
-        solver.advance_to(k * frame_dt, count)
+    for k, target in targets:
+        solver.advance_to(target, count_step)
         if on_frame:
             on_frame(solver, k)
         summary.frames += 1
