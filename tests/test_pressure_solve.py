@@ -260,5 +260,9 @@ def test_pcg_graph_modes_agree(device, graph):
     assert converged
     assert iterations == iterations_ref
     np.testing.assert_array_equal(x, reference.pcg.x.numpy())
-    if graph == "while":
+    if solver.pcg.graph == "while":
         assert solver.pcg.last.host_reads == 1
+    elif graph == "while":
+        # Warp 1.19 on CUDA: the dot products allocate inside the conditional body; the solver must have
+        # fallen back to the batch graph (measured on an H100), never to no graph or to an error.
+        assert solver.device.is_cuda and solver.pcg.graph == "batch"

@@ -11,8 +11,9 @@ python3 -c "import warp as wp; wp.init(); print(wp.__version__, wp.get_cuda_devi
 if [ "${SKIP_TESTS:-0}" != 1 ]; then
   python3 -m pytest -q -p no:cacheprovider --import-mode=importlib "$R/tests" 2>&1 | tee "$OUT/pytest.log" | tail -15
 fi
-for spec in ${RUNS:-"2 40" "2 100" "2 200" "3 20"}; do
-  set -- $spec
+# RUNS: space-separated dim:resolution pairs
+for spec in ${RUNS:-2:40 2:100 2:200 3:20}; do
+  set -- ${spec/:/ }
   python3 "$R/tools/time_dam_break.py" --device cuda:0 --dim "$1" --resolution "$2" --assets "$R/assets" \
     ${END_TIME:+--end-time $END_TIME} 2>&1 | tail -3 | tee -a "$OUT/timing.jsonl"
 done

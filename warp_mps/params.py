@@ -78,8 +78,8 @@ class MPSParams:
     """CG iterations launched between host reads of the convergence flag."""
     cg_graph: str = "auto"
     """How the CG iterations are driven (warp_mps.pcg): "none", "batch" (a captured graph of cg_check_every
-    iterations), "while" (the whole loop on the device, one host read per solve), or "auto": "while" on
-    CUDA, "batch" on the CPU."""
+    iterations), "while" (the whole loop on the device, one host read per solve; on CUDA with Warp 1.19 the
+    dot products allocate inside the conditional body, so it falls back to "batch"), or "auto" = "batch"."""
     cg_fail_on_cap: bool = False
     """True: a CG stopped by the cap (not the tolerance) is an error; False: it is counted in the step stats."""
     relaxation: float = 0.2

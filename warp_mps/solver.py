@@ -90,7 +90,7 @@ class MPSSolver:
         self.rhs = wp.zeros(n, dtype=float, device=d)
         graph = params.cg_graph
         if graph == "auto":
-            graph = "while" if d.is_cuda else "batch"
+            graph = "batch"  # "while" falls back to it on CUDA (warp_mps.pcg), and is no faster on the CPU
         self.pcg = JacobiPCG(n, device=d, graph=graph)
 
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
@@ -367,13 +367,17 @@ class MPSSolver:
 
     # -- state ----------------------------------------------------------------------------------------
     def snapshot(self) -> dict[str, np.ndarray]:
-        """Host copies of the particle state (positions, velocities [m/s], pressure [Pa], ...)."""
+        """Host copies of the particle state (positions, velocities [m/s], pressure [Pa], ...).
+
+        Copies on every device: on the CPU wp.array.numpy() is a view of the live array, which the next
+        step would change under the caller.
+        """
         return {
-            "positions": self.positions.numpy(),
-            "velocities": self.velocities.numpy(),
-            "pressure": self.pressure.numpy(),
-            "number_density": self.number_density.numpy(),
-            "free_surface": self.free_surface.numpy(),
+            "positions": self.positions.numpy().copy(),
+            "velocities": self.velocities.numpy().copy(),
+            "pressure": self.pressure.numpy().copy(),
+            "number_density": self.number_density.numpy().copy(),
+            "free_surface": self.free_surface.numpy().copy(),
             "kinds": self.scene.kinds,
             "ids": self.ids,
         }
