@@ -28,6 +28,7 @@ from .pressure import (
     initial_pressure_guess,
     multiply_pressure_matrix,
 )
+from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
@@ -35,6 +36,8 @@ __all__ = [
     "FLUID",
     "WALL",
     "MPSConstants",
+    "WavemakerConstants",
+    "apply_wall_motion",
     "apply_collisions",
     "apply_pressure_gradient",
     "apply_viscosity_and_gravity",

@@ -39,6 +39,10 @@ class Scene:
     """What the scene needs: 'gravity', 'viscosity' (later: 'moving_walls', 'temperature', ...)."""
     options: Any
     info: dict
+    moving_indices: np.ndarray | None = None
+    """Particles whose motion is prescribed (kind wall or dummy), e.g. a wavemaker; None: all walls fixed."""
+    wall_motion: Any = None
+    """The prescription (warp_mps.wavemaker.WavemakerMotion) for moving_indices."""
 
     @property
     def particle_count(self) -> int:
@@ -214,9 +218,130 @@ def _snap(extent: np.ndarray, l0: float) -> np.ndarray:
     return np.maximum(np.round(np.asarray(extent) / l0), 1) * l0
 
 
+@dataclass(frozen=True, kw_only=True)
+class WaveBreakingOptions:
+    """Wave tank (paper 4.2, Fig. 10): wavemaker at x = 0, flat bed, then a uniform slope [m, s]."""
+
+    water_depth: float = 0.15
+    """h: still-water depth over the flat bed."""
+    slope: float = 0.2
+    """tan(beta) of the beach (about 1/20 to 1/3)."""
+    flat_length: float = 1.2
+    """Length of the flat bed between the wavemaker and the toe of the slope."""
+    freeboard: float = 0.12
+    """Height of the wavemaker and of the beach crest above the still water."""
+    wave_height: float = 0.04
+    """H: requested wave height."""
+    wave_period: float = 1.0
+    """T: wave period."""
+    wavemaker: str = "stokes2"
+    """piston, flap (hinged at the bed) or stokes2 (wall follows 2nd-order Stokes kinematics; the paper's)."""
+    ramp_periods: float = 2.0
+    """The wavemaker motion is ramped up over this many periods."""
+
+    def validate(self, l0: float, dim: int) -> None:
+        from .wavemaker import WAVEMAKER_TYPES
+
+        if dim != 2:
+            raise ParameterError(f"dim = {dim!r}: the wave_breaking scene is 2D")
+        if self.wavemaker not in WAVEMAKER_TYPES:
+            raise ParameterError(f"wavemaker = {self.wavemaker!r}: allowed values are {', '.join(WAVEMAKER_TYPES)}")
+        _check_range("slope", self.slope, 1.0 / 50.0, 1.0)
+        _check_range("ramp_periods", self.ramp_periods, 0.0, 100.0)
+        _check_range("wave_period", self.wave_period, 0.05, 100.0)
+        for name in ("water_depth", "flat_length", "freeboard", "wave_height"):
+            value = getattr(self, name)
+            _check_range(name, value, 0.0, 100.0, open_lo=True)
+            if name != "wave_height" and value < 2 * l0:
+                raise ParameterError(f"{name} = {value!r}: must be >= 2 particle spacings ({2 * l0:g} m)")
+        if self.wave_height > 0.78 * self.water_depth:
+            raise ParameterError(
+                f"wave_height = {self.wave_height!r}: must be <= 0.78 water_depth = {0.78 * self.water_depth:g} "
+                "(waves higher than that break at once in constant depth)"
+            )
+        if self.freeboard < self.wave_height:
+            raise ParameterError(f"freeboard = {self.freeboard!r}: must be >= wave_height = {self.wave_height!r}")
+
+
+def _bed_signed_distance(x: np.ndarray, y: np.ndarray, toe: float, slope: float) -> np.ndarray:
+    """Distance to the bed polyline (flat y = 0 up to x = toe, then y = (x - toe) slope), > 0 above it."""
+    norm = math.hypot(1.0, slope)
+    d_flat = np.where(x <= toe, np.abs(y), np.hypot(x - toe, y))
+    t = np.maximum(((x - toe) + slope * y) / norm, 0.0)  # along the slope from the toe
+    d_slope = np.hypot(x - (toe + t / norm), y - slope * t / norm)
+    above = y > np.where(x < toe, 0.0, (x - toe) * slope)
+    return np.where(above, 1.0, -1.0) * np.minimum(d_flat, d_slope)
+
+
+def wave_breaking(params: MPSParams, options: WaveBreakingOptions) -> Scene:
+    """Still water over a flat bed and a slope, waves made by a moving wall at x = 0 (paper 4.2)."""
+    from .wavemaker import make_motion
+
+    l0 = params.particle_spacing
+    options.validate(l0, params.dim)
+    o = options
+    h = _snap(np.array([o.water_depth]), l0)[0]
+    motion = make_motion(
+        o.wavemaker, o.wave_height, o.wave_period, h, ramp_periods=o.ramp_periods, gravity=params.gravity
+    )
+    layers = int(math.ceil(max(params.radius_number_density, params.radius_gradient, params.radius_laplacian)))
+    top = h + o.freeboard
+    toe = o.flat_length
+    crest = toe + top / o.slope
+    # largest excursion of the wall (stokes2: the crest amplitude at the surface), plus room behind it
+    excursion = max(abs(motion.displacement(y, t)[0]) for y in (0.0, h) for t in np.linspace(0, 3 * o.wave_period, 61))
+    x_min = -(layers + math.ceil(excursion / l0) + 2) * l0
+    # fixed bed: lattice cells below the bed surface, wall for the first cell depth, dummy to `layers`
+    ix = np.arange(math.floor(x_min / l0), math.ceil((crest + layers * l0) / l0))
+    iy = np.arange(-layers - 1, math.ceil(top / l0))
+    gx, gy = np.meshgrid((ix + 0.5) * l0, (iy + 0.5) * l0, indexing="ij")
+    gx, gy = gx.ravel(), gy.ravel()
+    d = _bed_signed_distance(gx, gy, toe, o.slope)
+    wall = (d <= 0.0) & (d > -l0)
+    dummy = (d <= -l0) & (d > -layers * l0)
+    fluid = (d > 0.0) & (gy < h) & (gx > 0.0)
+    # the wavemaker plate: `layers` columns behind x = 0, from the bed to the top, moving as one profile
+    px, py = np.meshgrid(-(np.arange(layers) + 0.5) * l0, (np.arange(math.ceil(top / l0)) + 0.5) * l0, indexing="ij")
+    plate = np.stack([px.ravel(), py.ravel()], axis=1)
+    plate_kinds = np.where(np.isclose(plate[:, 0], -0.5 * l0), WALL, DUMMY).astype(np.int8)
+    bed = np.stack([gx[wall | dummy], gy[wall | dummy]], axis=1)
+    bed_kinds = np.where(wall[wall | dummy], WALL, DUMMY).astype(np.int8)
+    fluid_xy = np.stack([gx[fluid], gy[fluid]], axis=1)
+    pos2 = np.concatenate([fluid_xy, bed, plate])
+    kinds = np.concatenate([np.full(len(fluid_xy), FLUID, np.int8), bed_kinds, plate_kinds])
+    positions = np.zeros((len(pos2), 3), np.float32)
+    positions[:, :2] = pos2
+    moving = np.arange(len(fluid_xy) + len(bed), len(pos2), dtype=np.int32)
+    margin = (layers + 2) * l0
+    lower = np.array([x_min - margin, -margin, -l0])
+    upper = np.array([crest + margin, top + 10.0 * top, l0])
+    return Scene(
+        name="wave_breaking",
+        dim=2,
+        positions=positions,
+        velocities=np.zeros_like(positions),
+        kinds=kinds,
+        domain_lower=lower,
+        domain_upper=upper,
+        physics=frozenset({"gravity", "viscosity", "moving_walls"}),
+        options=options,
+        info={
+            "wall_layers": layers,
+            "water_depth": float(h),
+            "toe": float(toe),
+            "crest": float(crest),
+            "wavelength": motion.wavelength,
+            "stroke": motion.stroke,
+        },
+        moving_indices=moving,
+        wall_motion=motion,
+    )
+
+
 SCENES = {
     "dam_break": (dam_break, DamBreakOptions),
     "still_water": (still_water, StillWaterOptions),
+    "wave_breaking": (wave_breaking, WaveBreakingOptions),
 }
 
 

@@ -97,6 +97,8 @@ class MPSSolver:
         self._max_speed = wp.zeros(1, dtype=float, device=d)
         self._counters = wp.zeros(2, dtype=wp.int32, device=d)
         self._overflow = wp.zeros(1, dtype=wp.int32, device=d)
+        if scene.wall_motion is not None:
+            self._init_wall_motion()
         self._lower = wp.vec3(*scene.domain_lower)
         self._upper = wp.vec3(*scene.domain_upper)
         log.info(
@@ -134,6 +136,29 @@ class MPSSolver:
         c.clamp_negative_pressure = int(p.clamp_negative_pressure)
         c.viscosity_enabled = int("viscosity" in self.scene.physics and p.kinematic_viscosity > 0.0)
         return c
+
+    def _init_wall_motion(self) -> None:
+        from .wavemaker import WAVEMAKER_TYPES
+
+        m = self.scene.wall_motion
+        c = K.WavemakerConstants()
+        c.kind = WAVEMAKER_TYPES[m.kind]
+        c.height, c.omega, c.wavenumber = m.height, m.omega, m.wavenumber
+        c.depth, c.stroke, c.ramp_time = m.depth, m.stroke, m.ramp_time
+        self._wavemaker = c
+        idx = self.scene.moving_indices.astype(np.int32)
+        self._moving = wp.array(idx, dtype=wp.int32, device=self.device)
+        self._moving_rest = wp.array(self.scene.positions[idx], dtype=wp.vec3, device=self.device)
+
+    def _move_walls(self, t: float) -> None:
+        """Boundary stage: prescribed wall positions and velocities at time t (kernels.wall_motion)."""
+        wp.launch(
+            K.apply_wall_motion,
+            dim=len(self._moving),
+            inputs=[self._wavemaker, self._moving, self._moving_rest, t],
+            outputs=[self.positions, self.velocities],
+            device=self.device,
+        )
 
     def _grid_dims(self) -> tuple[int, int, int]:
         extent = self.scene.positions.max(axis=0) - self.scene.positions.min(axis=0)
@@ -175,6 +200,8 @@ class MPSSolver:
     def step(self, dt: float | None = None) -> StepStats:
         """Advance one step of the semi-implicit algorithm (Fig. 4); raise SimulationDiverged on failure."""
         dt = self.next_time_step() if dt is None else dt
+        if self.scene.wall_motion is not None:
+            self._move_walls(self.time + dt)  # walls at t^{n+1}: the pressure solve sees where they will be
         self._build_neighbors()
         self._apply_explicit_forces(dt)  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
         if self.params.collision:
