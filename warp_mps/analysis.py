@@ -15,6 +15,8 @@ __all__ = [
     "load_reference",
     "compare_with_reference",
     "hydrostatic_fit",
+    "surface_elevation",
+    "wave_statistics",
 ]
 
 FLUID = 0
@@ -96,4 +98,35 @@ def hydrostatic_fit(y: np.ndarray, pressure: np.ndarray, depth: float, density: 
         "slope_ratio": float(-slope / (density * gravity)),
         "bottom_ratio": float(intercept / (density * gravity * depth)),
         "scatter": float(np.sqrt(np.mean((pressure - exact) ** 2)) / (density * gravity * depth)),
+    }
+
+
+def surface_elevation(positions: np.ndarray, kinds: np.ndarray, x_gauge: float, spacing: float, depth: float) -> float:
+    """Wave-gauge reading eta [m] at x_gauge: the top of the main fluid body within l0 of the gauge, plus l0/2
+    (the cell top of the highest particle), minus the still-water depth."""
+    body = main_body(positions, kinds, spacing)
+    column = body[np.abs(positions[body, 0] - x_gauge) < spacing]
+    if len(column) == 0:
+        return float("nan")
+    return float(positions[column, 1].max() + 0.5 * spacing - depth)
+
+
+def wave_statistics(t: np.ndarray, eta: np.ndarray, t_start: float, t_end: float) -> dict:
+    """Zero-up-crossing analysis of eta(t) on [t_start, t_end]: mean height (crest - trough) and period of the
+    complete waves inside the window (crossings by linear interpolation)."""
+    m = (t >= t_start) & (t <= t_end) & np.isfinite(eta)
+    tt, ee = t[m], eta[m] - np.mean(eta[m])
+    up = np.flatnonzero((ee[:-1] < 0.0) & (ee[1:] >= 0.0))
+    crossings = tt[up] - ee[up] * (tt[up + 1] - tt[up]) / (ee[up + 1] - ee[up])
+    heights, periods = [], []
+    for a, b in zip(crossings[:-1], crossings[1:], strict=True):
+        inside = (tt >= a) & (tt <= b)
+        heights.append(float(ee[inside].max() - ee[inside].min()))
+        periods.append(float(b - a))
+    return {
+        "waves": len(heights),
+        "height": float(np.mean(heights)) if heights else float("nan"),
+        "period": float(np.mean(periods)) if periods else float("nan"),
+        "heights": heights,
+        "periods": periods,
     }
