@@ -9,6 +9,7 @@ from .constants import DUMMY, FLUID, WALL, MPSConstants
 from .correction import apply_pressure_gradient
 from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
+from .dirichlet import count_dirichlet_rows, pin_pressure_reference
 from .explicit import apply_viscosity_and_gravity
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
@@ -47,6 +48,7 @@ __all__ = [
     "compute_alpha",
     "compute_beta",
     "compute_number_density",
+    "count_dirichlet_rows",
     "detect_free_surface",
     "divergence_pair",
     "evaluate_divergence",
@@ -56,6 +58,7 @@ __all__ = [
     "init_scalars",
     "initial_pressure_guess",
     "multiply_pressure_matrix",
+    "pin_pressure_reference",
     "reduce_step_health",
     "residual",
     "start_iteration",

@@ -105,7 +105,7 @@ class MPSParams:
     """Fluid speed [m/s] above which the run is stopped as diverged."""
 
     def __post_init__(self):
-        if self.dim not in (2, 3):
+        if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
             raise ParameterError(f"dim = {self.dim!r}: allowed values are 2, 3")
         _check_range("particle_spacing", self.particle_spacing, 0.0, None, open_lo=True)
         _check_range("density", self.density, 0.0, None, open_lo=True)
@@ -129,6 +129,9 @@ class MPSParams:
         _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
         _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
         _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
+        for name in ("cg_fail_on_cap", "minimum_pressure_gradient", "clamp_negative_pressure", "collision"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")
         for name in ("cg_max_iterations", "cg_check_every"):
             if not isinstance(getattr(self, name), int):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: must be an integer")

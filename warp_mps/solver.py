@@ -10,6 +10,7 @@ import numpy as np
 import warp as wp
 
 from . import kernels as K
+from .checks import validate_run, viscous_time_step_limit
 from .params import LatticeConstants, MPSParams, lattice_constants
 from .pcg import JacobiPCG
 from .scenes import Scene
@@ -53,10 +54,12 @@ class MPSSolver:
         self.params = params
         self.device = wp.get_device(device)
         self.lattice: LatticeConstants = lattice_constants(params)
+        validate_run(scene, params, self.lattice, with_viscosity="viscosity" in scene.physics)  # before any kernel
         self.constants = self._make_constants()
         self.time = 0.0
         self.step_index = 0
         self._last_max_speed = 0.0
+        self.cg_unconverged_steps = 0
 
         n = scene.particle_count
         d = self.device
@@ -99,6 +102,12 @@ class MPSSolver:
         self._overflow = wp.zeros(1, dtype=wp.int32, device=d)
         if scene.wall_motion is not None:
             self._init_wall_motion()
+        # Pressure reference for a fluid with no free surface (kernels/dirichlet.py): the highest wall particle
+        # (fixed, at the lid of a closed box, so P >= 0 below it), else the highest fluid particle.
+        solved = scene.kinds == 1 if np.any(scene.kinds == 1) else scene.kinds == 0  # 1 wall, 0 fluid
+        candidates = np.flatnonzero(solved)
+        self.pressure_reference = int(candidates[np.argmax(scene.positions[candidates, 1])])
+        self._dirichlet_count = wp.zeros(1, dtype=wp.int32, device=d)
         self._lower = wp.vec3(*scene.domain_lower)
         self._upper = wp.vec3(*scene.domain_upper)
         log.info(
@@ -171,15 +180,31 @@ class MPSSolver:
 
     # -- the step -------------------------------------------------------------------------------------
     def next_time_step(self) -> float:
-        """dt from the Courant condition on the last step's largest speed, capped by time_step_max [s]."""
+        """dt from the Courant condition on the last step's largest speed, capped by time_step_max and the
+        explicit viscosity limit (warp_mps.checks.viscous_time_step_limit) [s].
+
+        A fixed_time_step is used as given (MPSSolver refused one beyond the viscosity limit at set-up); a
+        fixed step whose Courant number dt max|u| / l0 exceeds neighbor_skin / 2 would move particles past
+        the neighbour list's skin, so the run stops there with SimulationDiverged instead of going on wrong.
+        """
         p = self.params
         if p.fixed_time_step > 0.0:
-            return p.fixed_time_step
+            dt = p.fixed_time_step
+            courant = dt * self._last_max_speed / p.particle_spacing
+            if courant > 0.5 * p.neighbor_skin:
+                raise SimulationDiverged(
+                    self.step_index,
+                    self.time,
+                    f"fixed_time_step = {dt:g} s at fluid speed {self._last_max_speed:.4g} m/s is Courant number "
+                    f"{courant:.3g} > neighbor_skin / 2 = {0.5 * p.neighbor_skin:g} (use a smaller fixed step, "
+                    "or fixed_time_step = 0 for the adaptive Courant step)",
+                )
+            return dt
         dt = p.time_step_max
         if self._last_max_speed > 0.0:
             dt = min(dt, p.courant * p.particle_spacing / self._last_max_speed)
-        if "viscosity" in self.scene.physics and p.kinematic_viscosity > 0.0:
-            dt = min(dt, 0.2 * p.particle_spacing**2 / p.kinematic_viscosity)  # explicit diffusion limit
+        if "viscosity" in self.scene.physics:
+            dt = min(dt, viscous_time_step_limit(p, self.lattice))
         return dt
 
     def advance_to(self, target_time: float, on_step=None) -> StepStats | None:
@@ -280,6 +305,21 @@ class MPSSolver:
             K.detect_free_surface,
             dim=self.particle_count,
             inputs=[self.constants, self.kinds, self.number_density],
+            outputs=[self.free_surface],
+            device=self.device,
+        )
+        self._dirichlet_count.zero_()
+        wp.launch(
+            K.count_dirichlet_rows,
+            dim=self.particle_count,
+            inputs=[self.kinds, self.free_surface],
+            outputs=[self._dirichlet_count],
+            device=self.device,
+        )
+        wp.launch(
+            K.pin_pressure_reference,
+            dim=1,
+            inputs=[self._dirichlet_count, self.pressure_reference],
             outputs=[self.free_surface],
             device=self.device,
         )
@@ -386,9 +426,29 @@ class MPSSolver:
             fail = f"fluid speed {max_speed:.4g} m/s exceeds max_speed = {self.params.max_speed:g} m/s"
         elif not cg_converged and self.params.cg_fail_on_cap:
             p = self.params
-            fail = f"pressure CG did not reach tolerance {p.cg_tolerance:g} in {p.cg_max_iterations} iterations"
+            last = self.pcg.last
+            fail = (
+                f"pressure CG did not reach tolerance {p.cg_tolerance:g} (stopped by {last.stop_reason} after "
+                f"{last.iterations} of at most {p.cg_max_iterations} iterations, relative residual "
+                f"{last.relative_residual:.3g}; cg_fail_on_cap = True)"
+            )
         if fail:
             raise SimulationDiverged(self.step_index, self.time, fail)
+        if not cg_converged:
+            # cg_fail_on_cap = False: counted in StepStats, and logged at the 1st, 10th, 100th, ... such step.
+            self.cg_unconverged_steps += 1
+            if math.log10(self.cg_unconverged_steps).is_integer():
+                log.warning(
+                    "pressure CG stopped by %s after %d iterations (cap %d), tolerance %g not reached, at step %d, "
+                    "t = %.6g s: %d such steps so far",
+                    self.pcg.last.stop_reason,
+                    self.pcg.last.iterations,
+                    self.params.cg_max_iterations,
+                    self.params.cg_tolerance,
+                    self.step_index,
+                    self.time,
+                    self.cg_unconverged_steps,
+                )
         self._last_max_speed = max_speed
         return max_speed
 
