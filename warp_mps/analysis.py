@@ -111,11 +111,21 @@ def surface_elevation(positions: np.ndarray, kinds: np.ndarray, x_gauge: float, 
     return float(positions[column, 1].max() + 0.5 * spacing - depth)
 
 
-def wave_statistics(t: np.ndarray, eta: np.ndarray, t_start: float, t_end: float) -> dict:
+def wave_statistics(t: np.ndarray, eta: np.ndarray, t_start: float, t_end: float, *, smooth: float = 0.0) -> dict:
     """Zero-up-crossing analysis of eta(t) on [t_start, t_end]: mean height (crest - trough) and period of the
-    complete waves inside the window (crossings by linear interpolation)."""
+    complete waves inside the window (crossings by linear interpolation).
+
+    `smooth` [s]: width of a running mean applied first. The gauge reads the top particle, whose jitter
+    (a fraction of l0, at the frame rate) would otherwise add spurious crossings and crest spikes.
+    """
     m = (t >= t_start) & (t <= t_end) & np.isfinite(eta)
-    tt, ee = t[m], eta[m] - np.mean(eta[m])
+    tt, ee = t[m], eta[m]
+    if smooth > 0.0 and len(tt) > 2:
+        width = max(1, int(round(smooth / np.median(np.diff(tt)))))
+        kernel = np.ones(width) / width
+        pad = width // 2
+        ee = np.convolve(np.pad(ee, (pad, width - 1 - pad), mode="edge"), kernel, mode="valid")
+    ee = ee - np.mean(ee)
     up = np.flatnonzero((ee[:-1] < 0.0) & (ee[1:] >= 0.0))
     crossings = tt[up] - ee[up] * (tt[up + 1] - tt[up]) / (ee[up + 1] - ee[up])
     heights, periods = [], []
