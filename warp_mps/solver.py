@@ -203,6 +203,10 @@ class MPSSolver:
         dt = p.time_step_max
         if self._last_max_speed > 0.0:
             dt = min(dt, p.courant * p.particle_spacing / self._last_max_speed)
+        if "gravity" in self.scene.physics and p.gravity > 0.0:
+            # From rest the speed bound above is void: g dt^2 <= C l0 keeps the first steps' fall under C l0
+            # (never binding at the defaults: 8.6 ms > time_step_max = 1 ms).
+            dt = min(dt, math.sqrt(p.courant * p.particle_spacing / p.gravity))
         if "viscosity" in self.scene.physics:
             dt = min(dt, viscous_time_step_limit(p, self.lattice))
         return dt
