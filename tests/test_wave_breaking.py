@@ -62,8 +62,9 @@ def test_wave_tank_options_are_validated():
 @pytest.mark.slow
 def test_waves_as_asked():
     # h/l0 = 15, H = 0.06 m, T = 1.2 s, 2nd-order Stokes wavemaker ramped over 2 T. Gauge at x = 2h (past
-    # the near field of the generator), window from full amplitude (ramp end + travel at the group velocity)
-    # to the return of the wave reflected at the shoreline. Issue bounds: H within 10 %, T within 2 %.
+    # the near field of the generator). Window: from the first full-amplitude wave (ramp end + travel at the
+    # group velocity) to the return of that wave from the shoreline; what comes back inside it was sent
+    # during the ramp (smaller) and lost most of its height breaking. Issue bounds: H within 10 %, T 2 %.
     h, H, T = 0.15, 0.06, 1.2
     p = MPSParams(particle_spacing=h / 15)
     scene = build_scene("wave_breaking", p, wave_height=H, wave_period=T, water_depth=h)
@@ -81,7 +82,7 @@ def test_waves_as_asked():
     c_group = 0.5 * (1 + 2 * kh / math.sinh(2 * kh)) * m.omega / m.wavenumber
     shore = scene.info["toe"] + h / 0.2
     t_start = m.ramp_time + x_gauge / c_group
-    t_end = (2 * shore - x_gauge) / c_group
+    t_end = m.ramp_time + (2 * shore - x_gauge) / c_group
     simulate(solver, end_time=t_end, frame_dt=0.02, on_frame=on_frame)
     stats = wave_statistics(np.array(times), np.array(eta), t_start, t_end, smooth=0.1 * T)
     assert stats["waves"] >= 1

@@ -297,8 +297,11 @@ def wave_breaking(params: MPSParams, options: WaveBreakingOptions) -> Scene:
     gx, gy = np.meshgrid((ix + 0.5) * l0, (iy + 0.5) * l0, indexing="ij")
     gx, gy = gx.ravel(), gy.ravel()
     d = _bed_signed_distance(gx, gy, toe, o.slope)
-    wall = (d <= 0.0) & (d > -l0)
-    dummy = (d <= -l0) & (d > -layers * l0)
+    # The solved wall band is 1.5 l0 deep: on the flat bed that is the one row at -l0/2, but on the slope the
+    # lattice steps, and a 1 l0 band leaves columns whose wall particle sits ~l0 below the surface: fluid
+    # there is pushed by nothing (dummies carry no pressure) and, measured, leaks through the beach.
+    wall = (d <= 0.0) & (d > -1.5 * l0)
+    dummy = (d <= -1.5 * l0) & (d > -layers * l0)
     fluid = (d > 0.0) & (gy < h) & (gx > 0.0)
     # the wavemaker plate: `layers` columns behind x = 0, from the bed to the top, moving as one profile
     px, py = np.meshgrid(-(np.arange(layers) + 0.5) * l0, (np.arange(math.ceil(top / l0)) + 0.5) * l0, indexing="ij")

@@ -1,0 +1,126 @@
+"""Wave breaking on a slope: onset, breaking point and breaker type from the particles (paper 4.2, Fig. 12).
+
+Onset (kinematic criterion; e.g. Perlin, Choi & Tian, Annu. Rev. Fluid Mech. 2013): the wave breaks where
+the horizontal velocity of the fluid at its crest reaches the crest's propagation speed, taken as the
+shallow-water celerity sqrt(g (d + eta)) of the local depth d and crest elevation eta. The breaking point is
+that crest: position, still-water depth d_b and breaker height H_b (crest minus the lowest surface between it
+and one wavelength seaward).
+
+Type (overturning-jet criterion, in place of the paper's angular momentum of the front, whose threshold it
+does not give): after onset, a plunging breaker throws a jet ahead of its face, so some column of the main
+fluid body holds fluid above an empty gap of at least `gap` l0 (air under the jet) over at least
+`overhang` l0 of horizontal length, within one period; a spilling breaker's crest collapses down its face
+without ever enclosing such a gap. Thresholds: gap = 2 l0 (twice the particle spacing: one missing
+particle row is lattice noise, two are air), overhang = 2 l0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .analysis import main_body
+
+__all__ = ["BreakingResult", "bed_height", "crest_state", "overturning_length", "classify_breaking"]
+
+
+def bed_height(x: np.ndarray, toe: float, slope: float) -> np.ndarray:
+    return np.where(x < toe, 0.0, (x - toe) * slope)
+
+
+def crest_state(positions, velocities, body, spacing, depth, toe, slope, gravity=9.81, x_min=None):
+    """The highest surface point of the main body shoreward of x_min: (x, eta, u_crest, celerity, local depth)."""
+    x, y = positions[body, 0], positions[body, 1]
+    u = velocities[body, 0]
+    keep = x >= (x_min if x_min is not None else -np.inf)
+    if not keep.any():
+        return None
+    x, y, u = x[keep], y[keep], u[keep]
+    top = np.argmax(y)
+    eta = y[top] + 0.5 * spacing - depth
+    d = max(depth - float(bed_height(np.array([x[top]]), toe, slope)[0]), spacing)
+    near = np.abs(x - x[top]) < 1.5 * spacing
+    crest_u = float(np.max(u[near & (y > y[top] - 1.5 * spacing)]))
+    return float(x[top]), float(eta), crest_u, math.sqrt(gravity * max(d + eta, spacing)), d
+
+
+def overturning_length(positions, body, spacing, *, gap: float = 2.0, y_min: float | None = None) -> float:
+    """Horizontal extent [m] of the columns (width l0) where body fluid lies above an empty vertical gap of at
+    least `gap` l0 (air under a jet), counting only fluid above y_min."""
+    x, y = positions[body, 0], positions[body, 1]
+    cols = np.floor(x / spacing).astype(np.int64)
+    order = np.lexsort((y, cols))
+    cols, ys = cols[order], y[order]
+    count = 0
+    start = 0
+    n = len(cols)
+    while start < n:
+        end = start
+        while end < n and cols[end] == cols[start]:
+            end += 1
+        yc = ys[start:end]
+        if len(yc) > 1:
+            gaps = np.diff(yc)
+            big = np.flatnonzero(gaps >= gap * spacing)
+            if len(big) and (y_min is None or yc[big[-1] + 1] > y_min):
+                count += 1
+        start = end
+    return count * spacing
+
+
+@dataclass
+class BreakingResult:
+    broke: bool
+    time: float = float("nan")
+    x: float = float("nan")
+    depth: float = float("nan")
+    """still-water depth at the breaking point [m]"""
+    height: float = float("nan")
+    """breaker height H_b [m]"""
+    overhang: float = 0.0
+    """largest overturning length within one period after onset [m]"""
+    kind: str = "none"
+    """"plunging", "spilling" or "none" (no breaking detected)"""
+
+
+def classify_breaking(frames, *, spacing, depth, toe, slope, period, wavelength, t_min, overhang=2.0, gap=2.0):
+    """Scan frames [(time, positions, velocities, kinds)] from t_min on: onset, breaking point and type."""
+    onset = None
+    for t, pos, vel, kinds in frames:
+        if t < t_min:
+            continue
+        body = main_body(pos, kinds, spacing)
+        state = crest_state(pos, vel, body, spacing, depth, toe, slope, x_min=toe - 0.5 * wavelength)
+        if state is None:
+            continue
+        xc, eta, u, c, d = state
+        if onset is None and u >= c:
+            x, y = pos[body, 0], pos[body, 1]
+            seaward = (x > xc - wavelength) & (x < xc)
+            trough = (
+                float(np.min(_surface(x[seaward], y[seaward], spacing))) + 0.5 * spacing - depth
+                if seaward.any()
+                else 0.0
+            )
+            onset = BreakingResult(True, t, xc, d, eta - trough)
+        if onset is not None:
+            if t > onset.time + period:
+                break
+            length = overturning_length(pos, body, spacing, gap=gap, y_min=depth - 0.5 * onset.height)
+            onset.overhang = max(onset.overhang, length)
+    if onset is None:
+        return BreakingResult(False)
+    onset.kind = "plunging" if onset.overhang >= overhang * spacing else "spilling"
+    return onset
+
+
+def _surface(x, y, spacing):
+    """Top y of each column of width l0."""
+    cols = np.floor(x / spacing).astype(np.int64)
+    tops = {}
+    for c, yy in zip(cols, y, strict=True):
+        if yy > tops.get(c, -np.inf):
+            tops[c] = yy
+    return np.array(list(tops.values()))
