@@ -37,6 +37,7 @@ def parse_set_options(scene: str, items: list[str]) -> tuple[dict, dict]:
     param_types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
     type_of = {"float": float, "int": int, "bool": bool, "str": str}
     scene_keys = scene_option_names(scene)
+    scene_types = {f.name: f.type for f in dataclasses.fields(SCENES[scene][1])}
     params, options = {}, {}
     for item in items:
         if "=" not in item:
@@ -44,7 +45,7 @@ def parse_set_options(scene: str, items: list[str]) -> tuple[dict, dict]:
         key, text = item.split("=", 1)
         key = key.strip()
         if key in scene_keys:
-            options[key] = _coerce(key, text, float)
+            options[key] = _coerce(key, text, type_of.get(str(scene_types[key]), float))
         elif key in param_types:
             params[key] = _coerce(key, text, type_of.get(str(param_types[key]), float))
         else:
@@ -235,11 +236,25 @@ def build_parser() -> argparse.ArgumentParser:
         "--frame",
         action="append",
         metavar="K[,K...]",
-        help="frame index, negative from the end (-1: last); a comma list or repeated for several panels "
-        "(default: -1)",
+        help="frame index, negative from the end (-1: last); a comma list or repeated for several panels (default: -1)",
     )
     pre.add_argument("--png", required=True, help="output image")
     pre.add_argument("--color", default="pressure", choices=("pressure", "speed", "number_density"))
+    sw = sub.add_parser(
+        "sweep",
+        help="breaking type over slopes x periods (wave_breaking)",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    sw.add_argument("scene", choices=["wave_breaking"])
+    sw.add_argument("--device", default=None)
+    sw.add_argument("--slopes", type=float, nargs="+", default=[0.1, 0.2, 0.3], help="tan(beta)")
+    sw.add_argument("--periods", type=float, nargs="+", default=[0.8, 1.2, 1.6], help="T [s]")
+    sw.add_argument("--wave-height", type=float, default=0.05, help="H [m]")
+    sw.add_argument("--water-depth", type=float, default=0.15, help="h [m]")
+    sw.add_argument("--resolution", type=int, default=10, help="h / l0")
+    sw.add_argument("--ramp-periods", type=float, default=1.0)
+    sw.add_argument("--out", default="docs/breaking")
+    sw.add_argument("--quiet", action="store_true")
     val = sub.add_parser(
         "validate",
         help="dam break vs Martin & Moyce, still-water pressure (docs/validation.md)",
@@ -265,6 +280,10 @@ def main(argv: list[str] | None = None) -> int:
             return bench(args)
         if args.command == "preview":
             return _preview(args)
+        if args.command == "sweep":
+            from .sweep import sweep
+
+            return sweep(args)
         if args.command == "validate":
             from .validate_cli import validate
 

@@ -1,0 +1,163 @@
+"""`python -m warp_mps sweep wave_breaking`: breaking type over a grid of slopes and wave periods (paper Fig. 12).
+
+Each run: the wave tank at h/l0 = `resolution`, the wavemaker ramped over `ramp_periods`, until the first
+full-height wave has broken (ramp + travel to the shoreline at the group velocity + 1.5 periods); frames
+every `frame_dt` go to warp_mps.breaking.classify_breaking. The surf-similarity number of each run,
+xi_0 = tan(beta) / sqrt(H0 / L0) (Battjes 1974), uses L0 = g T^2 / (2 pi) and the deep-water height
+H0 = H / K_s from the wavemaker's H by linear shoaling, K_s = sqrt(c_g0 / c_g(h)).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["surf_similarity", "run_case", "sweep"]
+
+
+def surf_similarity(slope: float, height: float, period: float, depth: float, gravity: float = 9.81) -> float:
+    from .wavemaker import wavenumber
+
+    k = wavenumber(period, depth, gravity)
+    kh = k * depth
+    omega = 2 * math.pi / period
+    c_group = 0.5 * (1 + 2 * kh / math.sinh(2 * kh)) * omega / k
+    c_group_deep = gravity * period / (4 * math.pi)
+    h0 = height / math.sqrt(c_group_deep / c_group)
+    l0 = gravity * period**2 / (2 * math.pi)
+    return slope / math.sqrt(h0 / l0)
+
+
+def predicted_type(xi: float, spilling_below: float = 0.5, plunging_to: float = 3.3) -> str:
+    if xi < spilling_below:
+        return "spilling"
+    return "plunging" if xi <= plunging_to else "surging"
+
+
+def run_case(slope, period, *, height, depth, resolution, device=None, ramp_periods=1.0, frame_dt=0.02):
+    import warp as wp
+
+    from .breaking import classify_breaking
+    from .params import MPSParams
+    from .run import simulate
+    from .scenes import build_scene
+    from .solver import MPSSolver
+
+    p = MPSParams(particle_spacing=depth / resolution)
+    scene = build_scene(
+        "wave_breaking",
+        p,
+        slope=slope,
+        wave_period=period,
+        wave_height=height,
+        water_depth=depth,
+        ramp_periods=ramp_periods,
+    )
+    solver = MPSSolver(scene, p, device=device)
+    m = scene.wall_motion
+    kh = m.wavenumber * m.depth
+    c_group = 0.5 * (1 + 2 * kh / math.sinh(2 * kh)) * m.omega / m.wavenumber
+    shore = scene.info["toe"] + m.depth / slope
+    end_time = m.ramp_time + shore / c_group + 1.5 * period
+    frames = []
+
+    def on_frame(s, k):
+        snap = s.snapshot()
+        frames.append((s.time, snap["positions"], snap["velocities"], snap["kinds"]))
+
+    wall = simulate(solver, end_time=end_time, frame_dt=frame_dt, on_frame=on_frame).wall_seconds
+    result = classify_breaking(
+        frames,
+        spacing=p.particle_spacing,
+        depth=m.depth,
+        toe=scene.info["toe"],
+        slope=slope,
+        period=period,
+        wavelength=m.wavelength,
+        t_min=m.ramp_time,
+    )
+    xi = surf_similarity(slope, height, period, m.depth, p.gravity)
+    wp.synchronize()
+    return {
+        "slope": slope,
+        "period": period,
+        "frequency": 1.0 / period,
+        "wave_height": height,
+        "xi0": xi,
+        "predicted": predicted_type(xi),
+        "detected": result.kind,
+        "onset_time": result.time,
+        "break_x": result.x,
+        "break_depth": result.depth,
+        "breaker_height": result.height,
+        "overhang": result.overhang,
+        "particles": scene.particle_count,
+        "wall_seconds": wall,
+    }
+
+
+def _plot(rows, path, height, depth):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 4.4))
+    marker = {"plunging": ("o", "C3"), "spilling": ("s", "C0"), "none": ("x", "k")}
+    for kind, (mk, color) in marker.items():
+        sel = [r for r in rows if r["detected"] == kind]
+        if sel:
+            ax.scatter(
+                [r["frequency"] for r in sel], [r["slope"] for r in sel], marker=mk, c=color, s=60, label=f"MPS: {kind}"
+            )
+    f = np.linspace(min(r["frequency"] for r in rows) * 0.8, max(r["frequency"] for r in rows) * 1.2, 200)
+    for xi, style in ((0.5, "--"), (3.3, ":")):
+        slope = [xi / surf_similarity(1.0, height, 1.0 / ff, depth) for ff in f]
+        ax.plot(f, slope, "k" + style, lw=1, label=f"xi_0 = {xi} (Battjes 1974)")
+    ax.set(
+        xlabel="wave frequency 1/T [Hz]", ylabel="slope tan(beta)", title=f"Breaker type, H = {height} m, h = {depth} m"
+    )
+    ax.set_ylim(0, max(r["slope"] for r in rows) * 1.3)
+    ax.text(0.98, 0.95, "plunging above --, spilling below", transform=ax.transAxes, ha="right", fontsize=7)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+
+
+def sweep(args) -> int:
+    import warp as wp
+    from tqdm import tqdm
+
+    wp.config.log_level = wp.LOG_WARNING
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    cases = [(s, t) for s in args.slopes for t in args.periods]
+    for slope, period in tqdm(cases, desc="sweep", unit="run", disable=args.quiet):
+        row = run_case(
+            slope,
+            period,
+            height=args.wave_height,
+            depth=args.water_depth,
+            resolution=args.resolution,
+            device=args.device,
+            ramp_periods=args.ramp_periods,
+        )
+        rows.append(row)
+        print(json.dumps(row), file=sys.stderr)
+    with open(out / "breaking_modes.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    _plot(rows, out / "breaking_modes.png", args.wave_height, args.water_depth)
+    agree = sum(
+        r["predicted"] == r["detected"] or (r["predicted"] == "surging" and r["detected"] == "none") for r in rows
+    )
+    print(f"{agree} of {len(rows)} runs on the side of the Battjes lines their type predicts; wrote {out}")
+    return 0
