@@ -1,17 +1,19 @@
 """Wave breaking on a slope: onset, breaking point and breaker type from the particles (paper 4.2, Fig. 12).
 
 Onset (kinematic criterion; e.g. Perlin, Choi & Tian, Annu. Rev. Fluid Mech. 2013): the wave breaks where
-the horizontal velocity of the fluid at its crest reaches the crest's propagation speed, taken as the
-shallow-water celerity sqrt(g (d + eta)) of the local depth d and crest elevation eta. The breaking point is
+the horizontal velocity of the fluid at its crest reaches `onset_ratio` (0.85) of the crest's propagation
+speed, taken as the shallow-water celerity sqrt(g (d + eta)) of the local depth d and crest elevation eta
+(measured onsets lie at u/c = 0.8-1; the top particle's velocity is noisy, so the lower end is used). The breaking point is
 that crest: position, still-water depth d_b and breaker height H_b (crest minus the lowest surface between it
 and one wavelength seaward).
 
 Type (overturning-jet criterion, in place of the paper's angular momentum of the front, whose threshold it
 does not give): after onset, a plunging breaker throws a jet ahead of its face, so some column of the main
-fluid body holds fluid above an empty gap of at least `gap` l0 (air under the jet) over at least
-`overhang` l0 of horizontal length, within one period; a spilling breaker's crest collapses down its face
-without ever enclosing such a gap. Thresholds: gap = 2 l0 (twice the particle spacing: one missing
-particle row is lattice noise, two are air), overhang = 2 l0.
+fluid body holds fluid above the still-water level over an empty gap of at least `gap` l0 (air under the
+jet), over at least `overhang` l0 of horizontal length, within one period; a spilling breaker's crest
+collapses down its face without ever enclosing such a gap. Thresholds: gap = 3 l0 and overhang = 3 l0
+(measured in still and non-breaking waves, the disordered surface layer opens gaps of up to 2 l0 in
+single columns).
 """
 
 from __future__ import annotations
@@ -85,18 +87,20 @@ class BreakingResult:
     """"plunging", "spilling" or "none" (no breaking detected)"""
 
 
-def classify_breaking(frames, *, spacing, depth, toe, slope, period, wavelength, t_min, overhang=2.0, gap=2.0):
+def classify_breaking(
+    frames, *, spacing, depth, toe, slope, period, wavelength, t_min, overhang=3.0, gap=3.0, onset_ratio=0.85
+):
     """Scan frames [(time, positions, velocities, kinds)] from t_min on: onset, breaking point and type."""
     onset = None
     for t, pos, vel, kinds in frames:
         if t < t_min:
             continue
         body = main_body(pos, kinds, spacing)
-        state = crest_state(pos, vel, body, spacing, depth, toe, slope, x_min=toe - 0.5 * wavelength)
+        state = crest_state(pos, vel, body, spacing, depth, toe, slope, x_min=toe)  # waves break on the beach
         if state is None:
             continue
         xc, eta, u, c, d = state
-        if onset is None and u >= c:
+        if onset is None and u >= onset_ratio * c:
             x, y = pos[body, 0], pos[body, 1]
             seaward = (x > xc - wavelength) & (x < xc)
             trough = (
@@ -108,7 +112,7 @@ def classify_breaking(frames, *, spacing, depth, toe, slope, period, wavelength,
         if onset is not None:
             if t > onset.time + period:
                 break
-            length = overturning_length(pos, body, spacing, gap=gap, y_min=depth - 0.5 * onset.height)
+            length = overturning_length(pos, body, spacing, gap=gap, y_min=depth)
             onset.overhang = max(onset.overhang, length)
     if onset is None:
         return BreakingResult(False)
