@@ -3,9 +3,9 @@
 Onset (kinematic criterion; e.g. Perlin, Choi & Tian, Annu. Rev. Fluid Mech. 2013): the wave breaks where
 the horizontal velocity of the fluid at its crest reaches `onset_ratio` (0.85) of the crest's propagation
 speed, taken as the shallow-water celerity sqrt(g (d + eta)) of the local depth d and crest elevation eta
-(measured onsets lie at u/c = 0.8-1; the top particle's velocity is noisy, so the lower end is used). The breaking point is
-that crest: position, still-water depth d_b and breaker height H_b (crest minus the lowest surface between it
-and one wavelength seaward).
+(measured onsets lie at u/c = 0.8-1; the top particle's velocity is noisy, so the lower end is used).
+The breaking point is that crest: position, still-water depth d_b and breaker height H_b (crest minus the
+lowest surface between it and one wavelength seaward).
 
 Type (overturning-jet criterion, in place of the paper's angular momentum of the front, whose threshold it
 does not give): after onset, a plunging breaker throws a jet ahead of its face, so some column of the main
