@@ -88,3 +88,30 @@ def test_waves_as_asked():
     assert stats["waves"] >= 1
     assert abs(stats["height"] / H - 1.0) < 0.10, stats
     assert abs(stats["period"] / T - 1.0) < 0.02, stats
+
+
+def test_example_smoke(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    example = Path(__file__).resolve().parent.parent / "examples" / "wave_breaking.py"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(example),
+            "--device",
+            "cpu",
+            "--num-frames",
+            "2",
+            "--stage-path",
+            "None",
+            "--resolution",
+            "6",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        cwd=tmp_path,
+    )
+    assert proc.returncode == 0, proc.stderr
