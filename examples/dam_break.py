@@ -10,7 +10,7 @@ import argparse
 import warp as wp
 
 import warp_mps
-from warp_mps.h5part import H5PartWriter
+from warp_mps.outputs import FrameOutputs
 from warp_mps.scenes import build_scene
 
 
@@ -21,16 +21,8 @@ class Example:
         self.scene = build_scene("dam_break", self.params)
         self.solver = warp_mps.MPSSolver(self.scene, self.params)
         self.sim_time = 0.0
-        self.renderer = None
-        if stage_path:
-            from warp_mps.usd_stage import UsdStageWriter
-
-            self.renderer = UsdStageWriter(stage_path, scene=self.scene, params=self.params, fps=fps)
-        self.h5 = (
-            H5PartWriter(h5_path, scene=self.scene, params=self.params, device=str(self.solver.device))
-            if h5_path
-            else None
-        )
+        # USD stage (the example's renderer) and optional HDF5 frames
+        self.outputs = FrameOutputs(self.solver, fps=fps, h5=h5_path, usd=stage_path)
         self.verbose = verbose
         self.frame = 0
 
@@ -47,19 +39,10 @@ class Example:
             )
 
     def render(self):
-        if self.renderer is None and self.h5 is None:
-            return
-        snap = self.solver.snapshot()
-        if self.renderer is not None:
-            self.renderer.write_frame(snap, time=self.sim_time)
-        if self.h5 is not None:
-            self.h5.write_frame(snap, time=self.sim_time, step=self.solver.step_index)
+        self.outputs.write(self.solver, self.frame)
 
     def close(self):
-        if self.renderer is not None:
-            self.renderer.close()
-        if self.h5 is not None:
-            self.h5.close()
+        self.outputs.close()
 
 
 if __name__ == "__main__":

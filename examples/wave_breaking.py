@@ -11,7 +11,7 @@ import argparse
 import warp as wp
 
 import warp_mps
-from warp_mps.h5part import H5PartWriter
+from warp_mps.outputs import FrameOutputs
 from warp_mps.scenes import build_scene
 
 
@@ -32,14 +32,8 @@ class Example:
         self.scene = build_scene("wave_breaking", self.params, **scene_options)
         self.solver = warp_mps.MPSSolver(self.scene, self.params)
         self.sim_time = 0.0
-        self.renderer = None
-        if stage_path:
-            from warp_mps.usd_stage import UsdStageWriter
-
-            self.renderer = UsdStageWriter(stage_path, scene=self.scene, params=self.params, fps=fps)
-        self.h5 = None
-        if h5_path:
-            self.h5 = H5PartWriter(h5_path, scene=self.scene, params=self.params, device=str(self.solver.device))
+        # USD stage (the example's renderer) and optional HDF5 frames
+        self.outputs = FrameOutputs(self.solver, fps=fps, h5=h5_path, usd=stage_path)
         self.verbose = verbose
         self.frame = 0
 
@@ -53,19 +47,10 @@ class Example:
             print(f"frame {self.frame}: t = {self.sim_time:.3f} s, CG {stats.cg_iterations} it")
 
     def render(self):
-        if self.renderer is None and self.h5 is None:
-            return
-        snap = self.solver.snapshot()
-        if self.renderer is not None:
-            self.renderer.write_frame(snap, time=self.sim_time, frame=self.frame)
-        if self.h5 is not None:
-            self.h5.write_frame(snap, time=self.sim_time, step=self.solver.step_index)
+        self.outputs.write(self.solver, self.frame)
 
     def close(self):
-        if self.renderer is not None:
-            self.renderer.close()
-        if self.h5 is not None:
-            self.h5.close()
+        self.outputs.close()
 
 
 if __name__ == "__main__":

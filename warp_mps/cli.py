@@ -60,7 +60,7 @@ def _run(args) -> int:
     import warp as wp
     from tqdm import tqdm
 
-    from .h5part import H5PartWriter
+    from .outputs import FrameOutputs
     from .run import simulate
     from .scenes import build_scene
     from .solver import MPSSolver, SimulationDiverged
@@ -95,39 +95,21 @@ def _run(args) -> int:
 
         restore_solver(solver, restart)
         append = bool(args.h5) and Path(args.h5).resolve() == Path(args.restart_from).resolve()
-    writers = []
-    if args.h5:
-        writers.append(
-            ("h5", H5PartWriter(args.h5, scene=scene, params=params, device=str(solver.device), append=append))
-        )
-    if args.usd:
-        from .usd_stage import UsdStageWriter
-
-        usd = UsdStageWriter(
-            args.usd,
-            scene=scene,
-            params=params,
-            fps=1.0 / args.frame_dt,
-            color_by=args.usd_color,
-            surface_mesh=args.usd_surface,
-            device=solver.device,
-        )
-        writers.append(("usd", usd))
-
+    outputs = FrameOutputs(
+        solver,
+        fps=1.0 / args.frame_dt,
+        h5=args.h5,
+        usd=args.usd,
+        h5_append=append,
+        usd_color=args.usd_color,
+        usd_surface=args.usd_surface,
+    )
     last_frame = {"time": None, "first": True}
 
     def on_frame(s, k):
         last_frame["time"] = s.time
         first, last_frame["first"] = last_frame["first"], False
-        if not writers:
-            return
-        snap = s.snapshot()
-        for kind, w in writers:
-            if kind == "h5":
-                if not (first and append):  # the restart frame is already the file's last
-                    w.write_frame(snap, time=s.time, step=s.step_index, attrs={"last_max_speed": s._last_max_speed})
-            else:
-                w.write_frame(snap, time=s.time, frame=k)
+        outputs.write(s, k, skip_h5=first and append)  # a restart frame appended to its own file is already there
 
     bar = tqdm(
         total=args.end_time,
@@ -157,12 +139,13 @@ def _run(args) -> int:
         summary = simulate(solver, end_time=args.end_time, frame_dt=args.frame_dt, on_frame=on_frame, on_step=on_step)
     except SimulationDiverged as err:
         bar.close()
-        written = f"frames up to t = {last_frame['time']:.4g} s are on disk" if writers else "no output requested"
+        written = (
+            f"frames up to t = {last_frame['time']:.4g} s are on disk" if outputs.active else "no output requested"
+        )
         print(f"error: {err} ({written})", file=sys.stderr)
         return 3
     finally:
-        for _, w in writers:
-            w.close()
+        outputs.close()
     bar.close()
     if not args.quiet:
         print(
