@@ -18,6 +18,19 @@ def test_wavenumber_solves_the_dispersion_relation():
         assert 9.81 * k * math.tanh(k * depth) == pytest.approx(omega**2, rel=1e-12)
 
 
+def test_group_velocity_limits():
+    # Shallow water: c_g -> sqrt(g h); deep water: c_g -> g / (2 omega) (half the phase speed).
+    from warp_mps.wavemaker import group_velocity
+
+    g, h = 9.81, 1.0
+    k = 1e-4
+    omega = math.sqrt(g * k * math.tanh(k * h))
+    assert group_velocity(k, h, omega) == pytest.approx(math.sqrt(g * h), rel=1e-6)
+    k = 50.0
+    omega = math.sqrt(g * k * math.tanh(k * h))
+    assert group_velocity(k, h, omega) == pytest.approx(g / (2 * omega), rel=1e-9)
+
+
 def test_linear_stroke_limits():
     # Shallow water (kh -> 0): H/S -> kh for a piston, kh/2 for a bed-hinged flap; deep water (kh -> inf):
     # H/S -> 2 for a piston and 2 (1 - 1/kh) for a flap (Dean & Dalrymple, Fig. 6.3 and eq. 6.9 expanded).
@@ -78,11 +91,7 @@ def test_waves_as_asked():
         eta.append(surface_elevation(snap["positions"], snap["kinds"], x_gauge, p.particle_spacing, h))
 
     m = scene.wall_motion
-    kh = m.wavenumber * h
-    c_group = 0.5 * (1 + 2 * kh / math.sinh(2 * kh)) * m.omega / m.wavenumber
-    shore = scene.info["toe"] + h / 0.2
-    t_start = m.ramp_time + x_gauge / c_group
-    t_end = m.ramp_time + (2 * shore - x_gauge) / c_group
+    t_start, t_end = m.gauge_window(x_gauge, scene.info["shoreline"])
     simulate(solver, end_time=t_end, frame_dt=0.02, on_frame=on_frame)
     stats = wave_statistics(np.array(times), np.array(eta), t_start, t_end, smooth=0.1 * T)
     assert stats["waves"] >= 1

@@ -7,7 +7,6 @@ tests/test_wave_breaking.py::test_waves_as_asked.
 
 import argparse
 import json
-import math
 
 import matplotlib
 import numpy as np
@@ -45,17 +44,14 @@ def on_frame(s, k):
 
 
 m = scene.wall_motion
-kh = m.wavenumber * h
-c_group = 0.5 * (1 + 2 * kh / math.sinh(2 * kh)) * m.omega / m.wavenumber
-shore = scene.info["toe"] + h / scene.options.slope
-summary = simulate(solver, end_time=m.ramp_time + (2 * shore) / c_group + T, frame_dt=0.02, on_frame=on_frame)
+shore = scene.info["shoreline"]
+summary = simulate(solver, end_time=m.gauge_window(0.0, shore)[1] + T, frame_dt=0.02, on_frame=on_frame)
 t = np.array(times)
 eta = np.array(eta)
 fig, ax = plt.subplots(figsize=(8, 3.4))
 report = {"request": {"H": H, "T": T}, "wavemaker": args.wavemaker, "h_over_l0": args.resolution}
 for g, x in enumerate(gauges):
-    t0 = m.ramp_time + x / c_group
-    t1 = m.ramp_time + (2 * shore - x) / c_group
+    t0, t1 = m.gauge_window(x, shore)
     st = wave_statistics(t, eta[:, g], t0, t1, smooth=0.1 * T)
     report[f"x={x:.2f}"] = {
         "window": [t0, t1],

@@ -6,6 +6,7 @@ import argparse
 import dataclasses
 import logging
 import sys
+import time
 import typing
 from pathlib import Path
 
@@ -120,8 +121,6 @@ def _run(args) -> int:
     state = {"t0": None, "steps": 0}
 
     def on_step(st):
-        import time
-
         if state["t0"] is None:
             state["t0"] = time.perf_counter()
         state["steps"] += 1

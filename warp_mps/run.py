@@ -6,7 +6,7 @@ import logging
 import math
 import time as wallclock
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from .solver import MPSSolver, StepStats
 
@@ -22,7 +22,6 @@ class RunSummary:
     wall_seconds: float = 0.0
     cg_iterations: int = 0
     cg_unconverged_steps: int = 0
-    history: list[StepStats] = field(default_factory=list)
 
     @property
     def seconds_per_step(self) -> float:
@@ -36,7 +35,6 @@ def simulate(
     frame_dt: float,
     on_frame: Callable[[MPSSolver, int], None] | None = None,
     on_step: Callable[[StepStats], None] | None = None,
-    keep_history: bool = False,
     write_first_frame: bool = True,
 ) -> RunSummary:
     """Advance `solver` to `end_time` [s]; call on_frame(solver, k) at t = k frame_dt (k = 0 first).
@@ -73,8 +71,6 @@ def simulate(
         summary.steps += 1
         summary.cg_iterations += stats.cg_iterations
         summary.cg_unconverged_steps += int(not stats.cg_converged)
-        if keep_history:
-            summary.history.append(stats)
         if on_step:
             on_step(stats)
 

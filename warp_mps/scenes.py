@@ -332,6 +332,7 @@ def wave_breaking(params: MPSParams, options: WaveBreakingOptions) -> Scene:
             "wall_layers": layers,
             "water_depth": float(h),
             "toe": float(toe),
+            "shoreline": float(toe + h / o.slope),
             "crest": float(crest),
             "wavelength": motion.wavelength,
             "stroke": motion.stroke,

@@ -21,12 +21,10 @@ __all__ = ["surf_similarity", "run_case", "sweep"]
 
 
 def surf_similarity(slope: float, height: float, period: float, depth: float, gravity: float = 9.81) -> float:
-    from .wavemaker import wavenumber
+    from .wavemaker import group_velocity, wavenumber
 
     k = wavenumber(period, depth, gravity)
-    kh = k * depth
-    omega = 2 * math.pi / period
-    c_group = 0.5 * (1 + 2 * kh / math.sinh(2 * kh)) * omega / k
+    c_group = group_velocity(k, depth, 2 * math.pi / period)
     c_group_deep = gravity * period / (4 * math.pi)
     h0 = height / math.sqrt(c_group_deep / c_group)
     l0 = gravity * period**2 / (2 * math.pi)
@@ -60,10 +58,7 @@ def run_case(slope, period, *, height, depth, resolution, device=None, ramp_peri
     )
     solver = MPSSolver(scene, p, device=device)
     m = scene.wall_motion
-    kh = m.wavenumber * m.depth
-    c_group = 0.5 * (1 + 2 * kh / math.sinh(2 * kh)) * m.omega / m.wavenumber
-    shore = scene.info["toe"] + m.depth / slope
-    end_time = m.ramp_time + shore / c_group + 1.5 * period
+    end_time = m.ramp_time + scene.info["shoreline"] / m.group_velocity + 1.5 * period
     frames = []
 
     def on_frame(s, k):

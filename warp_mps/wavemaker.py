@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-__all__ = ["WAVEMAKER_TYPES", "WavemakerMotion", "wavenumber", "linear_stroke", "make_motion"]
+__all__ = ["WAVEMAKER_TYPES", "WavemakerMotion", "wavenumber", "group_velocity", "linear_stroke", "make_motion"]
 
 WAVEMAKER_TYPES = {"piston": 0, "flap": 1, "stokes2": 2}
 
@@ -40,6 +40,12 @@ def wavenumber(period: float, depth: float, gravity: float = 9.81) -> float:
         if abs(step) < 1e-14 * k:
             break
     return k
+
+
+def group_velocity(k: float, depth: float, omega: float) -> float:
+    """Linear group velocity c_g = n omega / k [m/s], n = (1 + 2kh / sinh 2kh) / 2."""
+    kh = k * depth
+    return 0.5 * (1.0 + 2.0 * kh / math.sinh(2.0 * kh)) * omega / k
 
 
 def linear_stroke(kind: str, height: float, k: float, depth: float) -> float:
@@ -79,6 +85,17 @@ class WavemakerMotion:
     @property
     def wavelength(self) -> float:
         return 2.0 * math.pi / self.wavenumber
+
+    @property
+    def group_velocity(self) -> float:
+        """c_g [m/s] in the flat part."""
+        return group_velocity(self.wavenumber, self.depth, self.omega)
+
+    def gauge_window(self, x_gauge: float, shoreline: float) -> tuple[float, float]:
+        """[s] from the first full-height wave at x_gauge (ramp end + travel at c_g) to the return of that wave
+        from the shoreline; what comes back inside it was sent during the ramp."""
+        c = self.group_velocity
+        return self.ramp_time + x_gauge / c, self.ramp_time + (2.0 * shoreline - x_gauge) / c
 
     def displacement(self, y: float, t: float) -> tuple[float, float]:
         """(xi, dxi/dt) of the wall at height y [m] above the bed and time t [s] (host reference of the kernel)."""
