@@ -41,17 +41,39 @@ def _options(dim: int) -> dict:
     return {"depth": 0.073} if dim == 3 else {}
 
 
-def _time(fn, repeat: int, device) -> list[float]:
+def _time(fn, repeat: int, device, inner: int = 1) -> list[float]:
+    """Wall times [s] of fn, synchronised around; with inner > 1, of `inner` back-to-back calls per sample,
+    divided by inner (short kernels: the launch queue stays full, the sync is paid once)."""
     import warp as wp
 
     out = []
     for _ in range(repeat):
         wp.synchronize_device(device)
         t0 = time.perf_counter()
-        fn()
+        for _ in range(inner):
+            fn()
         wp.synchronize_device(device)
-        out.append(time.perf_counter() - t0)
+        out.append((time.perf_counter() - t0) / inner)
     return out
+
+
+def copy_bandwidth(device, nbytes: int = 1 << 30, repeat: int = 10) -> float:
+    """Device-to-device copy bandwidth [B/s]: bytes read + written by wp.copy of one large array."""
+    import warp as wp
+
+    n = nbytes // 4
+    src = wp.zeros(n, dtype=wp.float32, device=device)
+    dst = wp.zeros_like(src)
+    wp.copy(dst, src)  # warm
+    t = float(np.median(_time(lambda: wp.copy(dst, src), repeat, device)))
+    return 2.0 * n * 4 / t
+
+
+def _listed_pairs(nbr: np.ndarray, cnt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, cols) of every stored slot of an ELL neighbour list."""
+    mask = np.arange(nbr.shape[1])[None, :] < cnt[:, None]
+    rows = np.broadcast_to(np.arange(len(cnt))[:, None], nbr.shape)[mask]
+    return rows, nbr[mask]
 
 
 def benchmark_state(
@@ -82,9 +104,7 @@ def benchmark_state(
 
     # neighbour interactions: pairs inside r_e of each loop, counted on the host once
     x = s.positions_star.numpy()
-    nbr, cnt = s.neighbors.numpy(), s.neighbor_counts.numpy()
-    rows = np.repeat(np.arange(len(cnt)), cnt)
-    cols = np.concatenate([nbr[i, : cnt[i]] for i in range(len(cnt))]) if len(rows) else np.zeros(0, int)
+    rows, cols = _listed_pairs(s.neighbors.numpy(), s.neighbor_counts.numpy())
     dist = np.linalg.norm(x[cols] - x[rows], axis=1)
     l0 = p.particle_spacing
     pairs = {
@@ -92,6 +112,7 @@ def benchmark_state(
         "number_density": int((dist < p.radius_number_density * l0).sum()),
         "laplacian": int((dist < p.radius_laplacian * l0).sum()),
         "gradient": int((dist < p.radius_gradient * l0).sum()),
+        "matrix": int(s.matrix_counts.numpy().sum()),
     }
     pcg = s.pcg
     matrix = (s.matrix_columns, s.matrix_counts, s.off_diagonal, s.diagonal)
@@ -114,6 +135,17 @@ def benchmark_state(
         pcg.start(matrix, s.inv_diagonal, s.rhs, tolerance=0.0, max_iterations=10**9)
         pcg._iterations(matrix, s.inv_diagonal, iter_batch)
 
+    not_done = wp.zeros(1, dtype=wp.int32, device=s.device)  # the CG's stop flag, down: the product is computed
+
+    def matvec():
+        wp.launch(
+            K.multiply_pressure_matrix,
+            dim=s.particle_count,
+            inputs=[*matrix, pcg.p, not_done],
+            outputs=[pcg.q],
+            device=s.device,
+        )
+
     stages = {
         "hash-grid build": lambda: s.grid.build(s.positions, s.search_radius),
         "neighbour list": s._build_neighbors,
@@ -122,17 +154,23 @@ def benchmark_state(
         "free-surface flags": s._detect_free_surface,
         "pressure assembly": lambda: s._assemble_pressure(dt),
         f"CG start + {iter_batch} iterations (uncaptured)": cg_iterations,
+        "CG mat-vec": matvec,
         "CG solve": cg_solve,
         "pressure-gradient correction": lambda: s._correct(dt),
     }
     if p.collision:
         stages["collision"] = lambda: s._apply_collisions(dt)
+    inner = {"CG mat-vec": 20, "number density": 5} if s.device.is_cuda else {}
     rows_out = {}
     for name, fn in stages.items():
         fn()  # warm
-        t = _time(fn, repeat, s.device)
-        rows_out[name] = t
+        rows_out[name] = _time(fn, repeat, s.device, inner.get(name, 1))
     cg = s.pcg.last
+    # the CG without its captured batches: the gain of the graphs
+    graph_mode = pcg.graph
+    pcg.graph = "none"
+    rows_out["CG solve, no graph"] = _time(cg_solve, max(3, repeat // 2), s.device)
+    pcg.graph = graph_mode
     # whole step last: it moves the state on
     step_times = _time(lambda: s.step(dt), repeat, s.device)
     rows_out["whole step"] = step_times
@@ -158,6 +196,15 @@ def benchmark_state(
         st[f"CG start + {iter_batch} iterations (uncaptured)"]["median_s"] / iter_batch
     )
     result["particle_steps_per_s"] = s.particle_count / st["whole step"]["median_s"]
+    n = s.particle_count
+    # Compulsory traffic [B], each array element moved once (gathers of x / positions assumed cached):
+    # mat-vec: counts, diagonal, x, y (4 B each per row) + column index and value per stored entry;
+    # number density: positions (12 B) + count + n per particle, one 4 B index per listed neighbour.
+    result["bytes"] = {
+        "CG mat-vec": 16 * n + 8 * pairs["matrix"],
+        "number density": 20 * n + 4 * pairs["list"],
+    }
+    result["particles_per_s"] = {"number density": n / st["number density"]["median_s"]}
     result["interactions_per_s"] = {
         "neighbour list": pairs["list"] / st["neighbour list"]["median_s"],
         "number density": pairs["number_density"] / st["number density"]["median_s"],
@@ -173,6 +220,9 @@ def _markdown(report: dict) -> str:
         f"{report['precision']}, {report['dim']}D dam break, {report['date']}",
         "",
     ]
+    if "copy_bandwidth_B_per_s" in report:
+        bandwidth = report["copy_bandwidth_B_per_s"] / 1e9
+        lines += [f"device copy bandwidth (wp.copy of 1 GiB, read + write): {bandwidth:.0f} GB/s", ""]
     for r in report["runs"]:
         lines.append(
             f"**{r['particles']:,} particles** ({r['fluid']:,} fluid, a/l0 = {r['a_over_l0']}); CG "
@@ -180,14 +230,17 @@ def _markdown(report: dict) -> str:
             f"{r['particle_steps_per_s']:.3g} particle-steps/s"
         )
         lines.append("")
-        lines.append("| stage | median [ms] | p10-p90 [ms] | interactions/s |")
-        lines.append("|---|---|---|---|")
+        lines.append("| stage | median [ms] | p10-p90 [ms] | interactions/s | bytes moved | of copy bandwidth |")
+        lines.append("|---|---|---|---|---|---|")
         for name, t in r["stages"].items():
             ips = r["interactions_per_s"].get(name)
             extra = f" ({t['per_iteration_s'] * 1e3:.3f} per iteration)" if "per_iteration_s" in t else ""
+            nbytes = r.get("bytes", {}).get(name)
+            frac = r.get("bandwidth_fraction", {}).get(name)
             lines.append(
                 f"| {name} | {t['median_s'] * 1e3:.3f}{extra} | {t['p10_s'] * 1e3:.3f}-{t['p90_s'] * 1e3:.3f} | "
-                f"{'' if ips is None else f'{ips:.3g}'} |"
+                f"{'' if ips is None else f'{ips:.3g}'} | {'' if nbytes is None else f'{nbytes / 1e6:.3g} MB'} | "
+                f"{'' if frac is None else f'{100 * frac:.0f} %'} |"
             )
         lines.append("")
     return "\n".join(lines)
@@ -213,8 +266,15 @@ def bench(args) -> int:
         "params": json.loads(MPSParams().to_json()),
         "runs": [],
     }
+    if dev.is_cuda:
+        report["copy_bandwidth_B_per_s"] = copy_bandwidth(dev)
     for count in tqdm(args.particle_count, desc="bench", unit="size", disable=args.quiet):
-        report["runs"].append(benchmark_state(count, device=args.device, dim=args.dim, repeat=args.repeat))
+        run = benchmark_state(count, device=args.device, dim=args.dim, repeat=args.repeat)
+        if "copy_bandwidth_B_per_s" in report:
+            run["bandwidth_fraction"] = {
+                k: b / run["stages"][k]["median_s"] / report["copy_bandwidth_B_per_s"] for k, b in run["bytes"].items()
+            }
+        report["runs"].append(run)
     text = _markdown(report)
     print(text)
     if args.json:
