@@ -487,30 +487,32 @@ def test_splash_far_from_the_origin_matches_within_float32_rounding():
         s = MPSSolver(scene, MPSParams(particle_spacing=0.1, fixed_time_step=1e-3), device="cpu")
         for _ in range(200):
             s.step()
-        ends.append(s.positions.numpy()[0].astype(np.float64) - shift)
+        ends.append(s.global_positions()[0].astype(np.float64) - shift)
     assert np.abs(ends[1] - ends[0]).max() <= 200 * ulp / 2, ends
 
 
-@pytest.mark.xfail(
-    strict=True, reason="float32 positions at 1000 m: g dt^2 = 1e-5 m < ulp / 2 is lost; needs a local origin"
-)
 def test_dam_break_far_from_the_origin_matches():
-    """Not met (docs/stability.md): at 1000 m the dam break front differs by ~0.8 l0 at t = 0.3 s."""
+    """The a/l0 = 5 dam break shifted by (1000, 1000) m (positions given in float64) against the origin, to
+    t = 0.3 s. The solver computes relative to a local origin (MPSSolver.origin = (1000, 1000, 0) here), so the
+    device sees the origin run's float32 offsets: (x + 1000) - 1000 in float64 errs by <= 1.1e-13 m, far below
+    float32's 3e-8 m spacing at the column's 0.3 m, so the runs are the same bit for bit and the host's float64
+    additions of the origin (<= 2 x 1.1e-13 m) are the only difference: bound 1e-9 m. Without the local origin
+    the positions differed by rms 0.9 l0 (docs/stability.md)."""
     ends = []
     for offset in (0.0, 1000.0):
         scene, p = small_dam()
         shift = np.array([offset, offset, 0.0])
         scene = dataclasses.replace(
             scene,
-            positions=(scene.positions.astype(np.float64) + shift).astype(np.float32),
+            positions=scene.positions.astype(np.float64) + shift,
             domain_lower=scene.domain_lower + shift,
             domain_upper=scene.domain_upper + shift,
         )
         s = MPSSolver(scene, p, device="cpu")
+        assert s.origin.tolist() == [offset, offset, 0.0]
         s.advance_to(0.3)
-        ends.append(s.positions.numpy()[scene.kinds == 0].astype(np.float64) - shift)
-    # the deviation a dam break at the origin shows between two runs is 0; allow 0.1 l0
-    assert np.abs(ends[1] - ends[0]).max() <= 0.1 * L0
+        ends.append(s.global_positions()[scene.kinds == 0].astype(np.float64) - shift)
+    assert np.abs(ends[1] - ends[0]).max() <= 1e-9
 
 
 @pytest.mark.parametrize("resolution", [5, pytest.param(80, marks=pytest.mark.slow)])

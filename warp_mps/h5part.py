@@ -118,7 +118,8 @@ class H5PartWriter:
         x = snapshot["positions"]
         v = snapshot["velocities"]
         for axis, name in enumerate("xyz"):
-            g.create_dataset(name, data=np.ascontiguousarray(x[:, axis], dtype=np.float32))
+            # float64 where the solver has a local origin (MPSSolver.global_positions), else float32
+            g.create_dataset(name, data=np.ascontiguousarray(x[:, axis], dtype=np.result_type(x.dtype, np.float32)))
             g.create_dataset(f"velocity_{axis}", data=np.ascontiguousarray(v[:, axis], dtype=np.float32))
         g.create_dataset("pressure", data=snapshot["pressure"].astype(np.float32))
         g.create_dataset("number_density", data=snapshot["number_density"].astype(np.float32))

@@ -103,7 +103,7 @@ def load_restart(path: str | Path, *, scene, params: MPSParams) -> RestartState:
             raise RestartError(f"{where}: frame {k} has {n} particles, the scene has {scene.particle_count}")
         if not np.array_equal(g["kind"][()], scene.kinds.astype(np.int8)):
             raise RestartError(f"{where}: frame {k} particle kinds differ from the scene's")
-        positions = np.stack([g[a][()] for a in "xyz"], axis=1).astype(np.float32)
+        positions = np.stack([g[a][()] for a in "xyz"], axis=1)  # float64 if the writer's were (local origin)
         velocities = np.stack([g[f"velocity_{a}"][()] for a in range(3)], axis=1).astype(np.float32)
         pressure = g["pressure"][()].astype(np.float32)
         if not (np.isfinite(positions).all() and np.isfinite(velocities).all() and np.isfinite(pressure).all()):
@@ -132,7 +132,7 @@ def load_restart(path: str | Path, *, scene, params: MPSParams) -> RestartState:
 
 def restore_solver(solver, state: RestartState) -> None:
     """Put `state` into the solver's public arrays and counters (time, step index, Courant speed)."""
-    solver.positions.assign(state.positions)
+    solver.set_positions(state.positions)
     solver.velocities.assign(state.velocities)
     solver.pressure.assign(state.pressure)
     solver.number_density.assign(state.number_density)

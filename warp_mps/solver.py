@@ -44,6 +44,17 @@ class StepStats:
     """Largest fluid speed after the step [m/s]."""
 
 
+def local_origin(lower, upper) -> np.ndarray:
+    """Origin [m] (float64) the device positions are taken from. 0 for a scene whose centre lies within 8 of
+    its sizes from 0 (as all built-in scenes: the device arrays hold the scene's own coordinates); else the
+    domain's lower corner rounded to whole metres, so a scene moved by whole metres sees the same float32
+    offsets on the device and runs the same, bit for bit."""
+    lower, upper = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
+    if np.abs(0.5 * (lower + upper)).max() <= 8.0 * float(np.max(upper - lower)):
+        return np.zeros(3)
+    return np.round(lower) + 0.0  # + 0.0: no -0.0
+
+
 class MPSSolver:
     """Advance a scene with the MPS method on `device` ('cpu', 'cuda:0', ... or None for Warp's default)."""
 
@@ -64,7 +75,10 @@ class MPSSolver:
         n = scene.particle_count
         d = self.device
         self.particle_count = n
-        self.positions = wp.array(scene.positions, dtype=wp.vec3, device=d)
+        # Device positions are relative to self.origin (float64, host): a scene far from 0 keeps float32's
+        # resolution of its own size (a step's g dt^2 ~ 1e-5 m is below the float32 spacing at 1000 m).
+        self.origin = local_origin(scene.domain_lower, scene.domain_upper)
+        self.positions = wp.array(self._to_local(scene.positions), dtype=wp.vec3, device=d)
         self.velocities = wp.array(scene.velocities, dtype=wp.vec3, device=d)
         self.kinds = wp.array(scene.kinds, dtype=wp.int8, device=d)
         self.ids = np.arange(n, dtype=np.int64)
@@ -108,8 +122,8 @@ class MPSSolver:
         candidates = np.flatnonzero(solved)
         self.pressure_reference = int(candidates[np.argmax(scene.positions[candidates, 1])])
         self._dirichlet_count = wp.zeros(1, dtype=wp.int32, device=d)
-        self._lower = wp.vec3(*scene.domain_lower)
-        self._upper = wp.vec3(*scene.domain_upper)
+        self._lower = wp.vec3(*self._to_local(scene.domain_lower))
+        self._upper = wp.vec3(*self._to_local(scene.domain_upper))
         log.info(
             "MPS solver: %d particles (%d fluid), %dD, device %s, n0 = %.4f, lambda = %.4f l0^2, %d neighbour slots",
             n,
@@ -157,7 +171,7 @@ class MPSSolver:
         self._wavemaker = c
         idx = self.scene.moving_indices.astype(np.int32)
         self._moving = wp.array(idx, dtype=wp.int32, device=self.device)
-        self._moving_rest = wp.array(self.scene.positions[idx], dtype=wp.vec3, device=self.device)
+        self._moving_rest = wp.array(self._to_local(self.scene.positions[idx]), dtype=wp.vec3, device=self.device)
 
     def _move_walls(self, t: float) -> None:
         """Boundary stage: prescribed wall positions and velocities at time t (kernels.wall_motion)."""
@@ -419,7 +433,7 @@ class MPSSolver:
         elif nonfinite:
             fail = f"{nonfinite} fluid particles with NaN or inf position, velocity or pressure"
         elif outside:
-            x = self.positions.numpy()
+            x = self.positions.numpy() + self.origin
             fluid = self.scene.kinds == 0
             bad = np.flatnonzero(fluid & np.any((x < self.scene.domain_lower) | (x > self.scene.domain_upper), axis=1))
             fail = (
@@ -457,6 +471,21 @@ class MPSSolver:
         return max_speed
 
     # -- state ----------------------------------------------------------------------------------------
+    def _to_local(self, x) -> np.ndarray:
+        return (np.asarray(x, dtype=np.float64) - self.origin).astype(np.float32)
+
+    def global_positions(self) -> np.ndarray:
+        """Host copy of the positions [m] in the scene's frame: float32 when the local origin is 0 (the device
+        values as they are), float64 otherwise (the device's offsets from self.origin added in float64)."""
+        x = self.positions.numpy()
+        if not self.origin.any():
+            return x.copy()
+        return x.astype(np.float64) + self.origin
+
+    def set_positions(self, x) -> None:
+        """Positions [m] in the scene's frame into the device array (relative to self.origin)."""
+        self.positions.assign(self._to_local(x))
+
     def snapshot(self) -> dict[str, np.ndarray]:
         """Host copies of the particle state (positions, velocities [m/s], pressure [Pa], ...).
 
@@ -464,7 +493,7 @@ class MPSSolver:
         step would change under the caller.
         """
         return {
-            "positions": self.positions.numpy().copy(),
+            "positions": self.global_positions(),
             "velocities": self.velocities.numpy().copy(),
             "pressure": self.pressure.numpy().copy(),
             "number_density": self.number_density.numpy().copy(),
