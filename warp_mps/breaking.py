@@ -14,6 +14,14 @@ jet), over at least `overhang` l0 of horizontal length, within one period; a spi
 collapses down its face without ever enclosing such a gap. Thresholds: gap = 3 l0 and overhang = 3 l0
 (measured in still and non-breaking waves, the disordered surface layer opens gaps of up to 2 l0 in
 single columns).
+
+Second measure, the paper's: the angular momentum of the wave front. The front is the main body's fluid above
+the still-water level within 1.5 H_b of the crest; its angular velocity about its centre of mass is
+Omega = L_z / I_z (L_z = sum (r - r_c) x (u - u_c), I_z = sum |r - r_c|^2, unit masses; Omega < 0 turns a
+wave that runs to +x over). Its rotation angle theta = -int Omega dt over one period after onset is recorded
+(`rotation`): a front that turns over, from a vertical face to a horizontal jet, has turned by pi/2, so the
+second classification (`kind_rotation`) is plunging if theta >= pi/2. The paper states no threshold; this one
+is set from the geometry of overturning, not fitted to any run.
 """
 
 from __future__ import annotations
@@ -25,7 +33,14 @@ import numpy as np
 
 from .analysis import main_body
 
-__all__ = ["BreakingResult", "bed_height", "crest_state", "overturning_length", "classify_breaking"]
+__all__ = [
+    "BreakingResult",
+    "bed_height",
+    "classify_breaking",
+    "crest_state",
+    "front_angular_velocity",
+    "overturning_length",
+]
 
 
 def bed_height(x: np.ndarray, toe: float, slope: float) -> np.ndarray:
@@ -72,6 +87,19 @@ def overturning_length(positions, body, spacing, *, gap: float = 2.0, y_min: flo
     return count * spacing
 
 
+def front_angular_velocity(positions, velocities, body, *, crest_x: float, half_width: float, still_level: float):
+    """Omega = L_z / I_z [rad/s] of the front: body fluid above still_level within half_width of crest_x."""
+    x = positions[body, :2]
+    sel = (x[:, 1] > still_level) & (np.abs(x[:, 0] - crest_x) <= half_width)
+    if sel.sum() < 3:
+        return 0.0
+    r = x[sel] - x[sel].mean(axis=0)
+    u = velocities[body][sel, :2]
+    u = u - u.mean(axis=0)
+    inertia = float(np.sum(r * r))
+    return float(np.sum(r[:, 0] * u[:, 1] - r[:, 1] * u[:, 0])) / inertia if inertia > 0.0 else 0.0
+
+
 @dataclass
 class BreakingResult:
     broke: bool
@@ -84,14 +112,31 @@ class BreakingResult:
     overhang: float = 0.0
     """largest overturning length within one period after onset [m]"""
     kind: str = "none"
-    """"plunging", "spilling" or "none" (no breaking detected)"""
+    """"plunging", "spilling" or "none" (no breaking detected), by the overturning jet"""
+    rotation: float = 0.0
+    """largest rotation angle of the front within one period after onset [rad] (-int Omega dt)"""
+    kind_rotation: str = "none"
+    """the type by the front's rotation: plunging if rotation >= pi/2"""
 
 
 def classify_breaking(
-    frames, *, spacing, depth, toe, slope, period, wavelength, t_min, overhang=3.0, gap=3.0, onset_ratio=0.85
+    frames,
+    *,
+    spacing,
+    depth,
+    toe,
+    slope,
+    period,
+    wavelength,
+    t_min,
+    overhang=3.0,
+    gap=3.0,
+    onset_ratio=0.85,
+    rotation=0.5 * math.pi,
 ):
     """Scan frames [(time, positions, velocities, kinds)] from t_min on: onset, breaking point and type."""
     onset = None
+    angle, t_prev = 0.0, None
     for t, pos, vel, kinds in frames:
         if t < t_min:
             continue
@@ -114,9 +159,17 @@ def classify_breaking(
                 break
             length = overturning_length(pos, body, spacing, gap=gap, y_min=depth)
             onset.overhang = max(onset.overhang, length)
+            omega = front_angular_velocity(
+                pos, vel, body, crest_x=xc, half_width=1.5 * max(onset.height, 2 * spacing), still_level=depth
+            )
+            if t_prev is not None:
+                angle -= omega * (t - t_prev)
+                onset.rotation = max(onset.rotation, angle)
+            t_prev = t
     if onset is None:
         return BreakingResult(False)
     onset.kind = "plunging" if onset.overhang >= overhang * spacing else "spilling"
+    onset.kind_rotation = "plunging" if onset.rotation >= rotation else "spilling"
     return onset
 
 

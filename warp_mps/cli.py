@@ -16,6 +16,13 @@ from .scenes import SCENES, scene_option_names
 __all__ = ["main", "parse_set_options"]
 
 
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value}: must be >= 1")
+    return value
+
+
 def _coerce(name: str, text: str, kind) -> typing.Any:
     try:
         if kind is bool:
@@ -236,6 +243,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--resolution", type=int, default=10, help="h / l0")
     sw.add_argument("--ramp-periods", type=float, default=1.0)
     sw.add_argument("--out", default="docs/breaking")
+    sw.add_argument("--jobs", type=_positive_int, default=1, help="cases run side by side, each in its own process")
     sw.add_argument("--quiet", action="store_true")
     val = sub.add_parser(
         "validate",

@@ -91,6 +91,8 @@ def run_case(slope, period, *, height, depth, resolution, device=None, ramp_peri
         "break_depth": result.depth,
         "breaker_height": result.height,
         "overhang": result.overhang,
+        "rotation": result.rotation,
+        "detected_rotation": result.kind_rotation,
         "particles": scene.particle_count,
         "wall_seconds": wall,
     }
@@ -102,57 +104,102 @@ def _plot(rows, path, height, depth):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(6, 4.4))
-    marker = {"plunging": ("o", "C3"), "spilling": ("s", "C0"), "none": ("x", "k")}
-    for kind, (mk, color) in marker.items():
-        sel = [r for r in rows if r["detected"] == kind]
-        if sel:
-            ax.scatter(
-                [r["frequency"] for r in sel], [r["slope"] for r in sel], marker=mk, c=color, s=60, label=f"MPS: {kind}"
-            )
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharey=True)
+    marker = {"plunging": ("o", "C3"), "spilling": ("s", "C0"), "none": ("x", "k"), "diverged": ("^", "C1")}
     f = np.linspace(min(r["frequency"] for r in rows) * 0.8, max(r["frequency"] for r in rows) * 1.2, 200)
-    for xi, style in ((0.5, "--"), (3.3, ":")):
-        slope = [xi / surf_similarity(1.0, height, 1.0 / ff, depth) for ff in f]
-        ax.plot(f, slope, "k" + style, lw=1, label=f"xi_0 = {xi} (Battjes 1974)")
-    ax.set(
-        xlabel="wave frequency 1/T [Hz]", ylabel="slope tan(beta)", title=f"Breaker type, H = {height} m, h = {depth} m"
-    )
-    ax.set_ylim(0, max(r["slope"] for r in rows) * 1.3)
-    ax.text(0.98, 0.95, "plunging above --, spilling below", transform=ax.transAxes, ha="right", fontsize=7)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
+    for ax, key, what in (
+        (axes[0], "detected", "overturning jet"),
+        (axes[1], "detected_rotation", "front rotation >= pi/2"),
+    ):
+        for kind, (mk, color) in marker.items():
+            sel = [r for r in rows if r[key] == kind]
+            if sel:
+                ax.scatter(
+                    [r["frequency"] for r in sel],
+                    [r["slope"] for r in sel],
+                    marker=mk,
+                    c=color,
+                    s=60,
+                    label=f"MPS: {kind}",
+                )
+        for xi, style in ((0.5, "--"), (3.3, ":")):
+            slope = [xi / surf_similarity(1.0, height, 1.0 / ff, depth) for ff in f]
+            ax.plot(f, slope, "k" + style, lw=1, label=f"xi_0 = {xi} (Battjes 1974)")
+        agree = _agreement(rows, key)
+        ax.set(
+            xlabel="wave frequency 1/T [Hz]",
+            title=f"type by {what}: {agree} of {len(rows)} as predicted",
+        )
+        ax.set_ylim(0, max(r["slope"] for r in rows) * 1.3)
+        ax.text(0.98, 0.95, "plunging above --, spilling below", transform=ax.transAxes, ha="right", fontsize=7)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0].set_ylabel("slope tan(beta)")
+    fig.suptitle(f"Breaker type, H = {height} m, h = {depth} m, h/l0 = {rows[0].get('resolution', '?')}", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
 
-def sweep(args) -> int:
+def _agreement(rows, key: str = "detected") -> int:
+    return sum(r["predicted"] == r[key] or (r["predicted"] == "surging" and r[key] == "none") for r in rows)
+
+
+def _case(job):
+    """One sweep case in a worker process (spawned: its own Warp runtime); a diverged run is a row too."""
     import warp as wp
+
+    from .solver import SimulationDiverged
+
+    slope, period, kw = job
+    wp.config.log_level = wp.LOG_WARNING
+    try:
+        row = run_case(slope, period, **kw)
+    except SimulationDiverged as err:
+        row = {"slope": slope, "period": period, "frequency": 1.0 / period, "detected": "diverged", "error": str(err)}
+        row["xi0"] = surf_similarity(slope, kw["height"], period, kw["depth"])
+        row["predicted"] = predicted_type(row["xi0"])
+        row["detected_rotation"] = "diverged"
+    row["resolution"] = kw["resolution"]
+    return row
+
+
+def _write_csv(rows, path):
+    fields = list(dict.fromkeys(k for r in rows for k in r))
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        w.writerows(sorted(rows, key=lambda r: (r["slope"], r["period"])))
+
+
+def sweep(args) -> int:
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
     from tqdm import tqdm
 
-    wp.config.log_level = wp.LOG_WARNING
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    kw = {
+        "height": args.wave_height,
+        "depth": args.water_depth,
+        "resolution": args.resolution,
+        "device": args.device,
+        "ramp_periods": args.ramp_periods,
+    }
+    jobs = [(s, t, kw) for s in args.slopes for t in args.periods]
     rows = []
-    cases = [(s, t) for s in args.slopes for t in args.periods]
-    for slope, period in tqdm(cases, desc="sweep", unit="run", disable=args.quiet):
-        row = run_case(
-            slope,
-            period,
-            height=args.wave_height,
-            depth=args.water_depth,
-            resolution=args.resolution,
-            device=args.device,
-            ramp_periods=args.ramp_periods,
-        )
-        rows.append(row)
-        print(json.dumps(row), file=sys.stderr)
-    with open(out / "breaking_modes.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    # Each case in its own process (--jobs at a time): small tanks leave a GPU mostly idle, so cases side by
+    # side on one device multiply the throughput; the CSV is rewritten after each case (nothing lost on a crash).
+    with ProcessPoolExecutor(max_workers=args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = [pool.submit(_case, job) for job in jobs]
+        for fut in tqdm(as_completed(futures), total=len(futures), desc="sweep", unit="run", disable=args.quiet):
+            row = fut.result()
+            rows.append(row)
+            print(json.dumps(row), file=sys.stderr)
+            _write_csv(rows, out / "breaking_modes.csv")
     _plot(rows, out / "breaking_modes.png", args.wave_height, args.water_depth)
-    agree = sum(
-        r["predicted"] == r["detected"] or (r["predicted"] == "surging" and r["detected"] == "none") for r in rows
+    print(
+        f"{_agreement(rows)} of {len(rows)} runs on the side of the Battjes lines their type predicts by the "
+        f"overturning jet, {_agreement(rows, 'detected_rotation')} by the front's rotation; wrote {out}"
     )
-    print(f"{agree} of {len(rows)} runs on the side of the Battjes lines their type predicts; wrote {out}")
     return 0
