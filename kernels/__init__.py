@@ -14,6 +14,7 @@ from .explicit import apply_viscosity_and_gravity
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
 from .pcg import (
+    cast_values,
     compute_alpha,
     compute_beta,
     init_scalars,
@@ -33,6 +34,7 @@ from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
+    "cast_values",
     "DUMMY",
     "FLUID",
     "WALL",

@@ -5,7 +5,12 @@ scalars: [0] r.z, [1] r.r, [2] reference r.r (b.b, or r0.r0 when b = 0), [3] alp
 dots (filled by wp.utils.array_inner): [0] p.q, [1] r.z new, [2] r.r new, [3] b.b;
 status (int): [0] 0 running / 1 converged / 2 stopped at the cap / 3 breakdown (p.q <= 0),
 [1] iterations, [2] max iterations. The device alone decides convergence; the host reads the reason.
+
+Generic in the precision of the vectors (float32, or float64 for params.cg_precision = "float64"): every
+vector, dot and scalar of one solve has the same type; literals are cast with type(v)(...).
 """
+
+from typing import Any
 
 import warp as wp
 
@@ -14,10 +19,10 @@ wp.set_module_options({"enable_backward": False})
 
 @wp.kernel
 def start_iteration(
-    r: wp.array[float],
-    inv_diagonal: wp.array[float],
-    z: wp.array[float],
-    p: wp.array[float],
+    r: wp.array(dtype=Any),
+    inv_diagonal: wp.array(dtype=Any),
+    z: wp.array(dtype=Any),
+    p: wp.array(dtype=Any),
 ):
     """z = M^-1 r, p = z."""
     i = wp.tid()
@@ -27,7 +32,7 @@ def start_iteration(
 
 
 @wp.kernel
-def residual(b: wp.array[float], ax: wp.array[float], r: wp.array[float]):
+def residual(b: wp.array(dtype=Any), ax: wp.array(dtype=Any), r: wp.array(dtype=Any)):
     """r = b - A x."""
     i = wp.tid()
     r[i] = b[i] - ax[i]
@@ -35,10 +40,10 @@ def residual(b: wp.array[float], ax: wp.array[float], r: wp.array[float]):
 
 @wp.kernel
 def init_scalars(
-    dots: wp.array[float],
-    tolerance: float,
+    dots: wp.array(dtype=Any),
+    tolerance: Any,
     max_iterations: int,
-    scalars: wp.array[float],
+    scalars: wp.array(dtype=Any),
     status: wp.array[wp.int32],
 ):
     """Store r.z, r.r and the reference ||b||^2; converged at once if the warm start meets the tolerance.
@@ -49,7 +54,7 @@ def init_scalars(
     scalars[0] = dots[1]
     scalars[1] = dots[2]
     reference = dots[3]
-    if reference <= 0.0:
+    if reference <= type(reference)(0.0):
         reference = dots[2]
     scalars[2] = reference
     scalars[5] = tolerance * tolerance
@@ -64,28 +69,29 @@ def init_scalars(
 
 
 @wp.kernel
-def compute_alpha(dots: wp.array[float], scalars: wp.array[float], status: wp.array[wp.int32]):
+def compute_alpha(dots: wp.array(dtype=Any), scalars: wp.array(dtype=Any), status: wp.array[wp.int32]):
     """alpha = r.z / p.q; p.q <= 0 (A not positive definite on p, or p = 0) is a breakdown: stop."""
     if status[0] != 0:
         return
     pq = dots[0]
-    if pq > 0.0:
+    zero = type(pq)(0.0)
+    if pq > zero:
         scalars[3] = scalars[0] / pq
     else:
-        scalars[3] = 0.0
+        scalars[3] = zero
         status[0] = 3
 
 
 @wp.kernel
 def update_solution(
-    scalars: wp.array[float],
+    scalars: wp.array(dtype=Any),
     status: wp.array[wp.int32],
-    p: wp.array[float],
-    q: wp.array[float],
-    inv_diagonal: wp.array[float],
-    x: wp.array[float],
-    r: wp.array[float],
-    z: wp.array[float],
+    p: wp.array(dtype=Any),
+    q: wp.array(dtype=Any),
+    inv_diagonal: wp.array(dtype=Any),
+    x: wp.array(dtype=Any),
+    r: wp.array(dtype=Any),
+    z: wp.array(dtype=Any),
 ):
     """x += alpha p, r -= alpha q, z = M^-1 r."""
     if status[0] != 0:
@@ -99,15 +105,16 @@ def update_solution(
 
 
 @wp.kernel
-def compute_beta(dots: wp.array[float], scalars: wp.array[float], status: wp.array[wp.int32]):
+def compute_beta(dots: wp.array(dtype=Any), scalars: wp.array(dtype=Any), status: wp.array[wp.int32]):
     """Count the iteration, test ||r|| <= tol ||b|| and the cap, beta = r.z new / r.z."""
     if status[0] != 0:
         return
     status[1] = status[1] + 1
     rz_new = dots[1]
     scalars[1] = dots[2]
-    beta = float(0.0)
-    if scalars[0] != 0.0:
+    zero = type(rz_new)(0.0)
+    beta = zero
+    if scalars[0] != zero:
         beta = rz_new / scalars[0]
     scalars[4] = beta
     scalars[0] = rz_new
@@ -119,10 +126,10 @@ def compute_beta(dots: wp.array[float], scalars: wp.array[float], status: wp.arr
 
 @wp.kernel
 def update_direction(
-    scalars: wp.array[float],
+    scalars: wp.array(dtype=Any),
     status: wp.array[wp.int32],
-    z: wp.array[float],
-    p: wp.array[float],
+    z: wp.array(dtype=Any),
+    p: wp.array(dtype=Any),
 ):
     """p = z + beta p."""
     if status[0] != 0:
@@ -138,3 +145,10 @@ def update_running(status: wp.array[wp.int32], running: wp.array[wp.int32]):
     if status[0] == 0:
         flag = 1
     running[0] = flag
+
+
+@wp.kernel
+def cast_values(source: wp.array(dtype=Any), target: wp.array(dtype=Any)):
+    """target = source in target's precision (float32 <-> float64 for the mixed-precision solve)."""
+    i = wp.tid()
+    target[i] = type(target[i])(source[i])

@@ -8,6 +8,8 @@ coef = 2d / (lambda n0), the sum over fluid and wall neighbours (dummies are not
 a free-surface neighbour adds to A_ii only, its P_j = 0 being known.
 """
 
+from typing import Any
+
 import warp as wp
 
 from .constants import DUMMY, MPSConstants
@@ -83,17 +85,19 @@ def multiply_pressure_matrix(
     matrix_counts: wp.array[wp.int32],
     off_diagonal: wp.array2d[float],
     diagonal: wp.array[float],
-    x: wp.array[float],
+    x: wp.array(dtype=Any),
     done: wp.array[wp.int32],
-    y: wp.array[float],
+    y: wp.array(dtype=Any),
 ):
-    """y = A x over the compact rows; a no-op once the CG has stopped (done[0] != 0)."""
+    """y = A x over the compact rows, in the precision of x and y (the float32 entries cast to it); a no-op
+    once the CG has stopped (done[0] != 0)."""
     if done[0] != 0:
         return
     i = wp.tid()
-    s = diagonal[i] * x[i]
+    xi = x[i]
+    s = type(xi)(diagonal[i]) * xi
     for k in range(matrix_counts[i]):
-        s += off_diagonal[i, k] * x[matrix_columns[i, k]]
+        s += type(xi)(off_diagonal[i, k]) * x[matrix_columns[i, k]]
     y[i] = s
 
 
@@ -102,14 +106,14 @@ def initial_pressure_guess(
     kinds: wp.array[wp.int8],
     free_surface: wp.array[wp.uint8],
     previous: wp.array[float],
-    x: wp.array[float],
+    x: wp.array(dtype=Any),
 ):
     """Warm start from the last step's pressure; P = 0 where the row is not an unknown."""
     i = wp.tid()
     value = float(0.0)
     if is_unknown(kinds[i], free_surface[i]):
         value = previous[i]
-    x[i] = value
+    x[i] = type(x[i])(value)
 
 
 @wp.kernel

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+import warp as wp
 from scipy.spatial import cKDTree
 
 from warp_mps import MPSParams, MPSSolver, build_scene
@@ -266,3 +267,30 @@ def test_pcg_graph_modes_agree(device, graph):
         # Warp 1.19 on CUDA: the dot products allocate inside the conditional body; the solver must have
         # fallen back to the batch graph (measured on an H100), never to no graph or to an error.
         assert solver.device.is_cuda and solver.pcg.graph == "batch"
+
+
+@pytest.mark.parametrize("name", ["still_water-2d", "dam_break-2d"])
+def test_float64_cg_reaches_a_tolerance_below_the_float32_floor(device, name):
+    # cg_precision = "float64": vectors, dots and scalars in float64 over the float32 matrix entries. The system
+    # solved is then the float32-rounded A exactly, so the true residual of the float64 iterate follows the
+    # recursion to float64 rounding: the gap bound of the float32 test with u = 2^-53 instead of 2^-24. At a
+    # tolerance of 1e-9, far below the float32 floor (~1e-5 .. 1e-6 for these tanks), the true residual must
+    # be <= tol + that gap.
+    tol = 1e-9
+    solver = assembled(name, device, cg_precision="float64", cg_tolerance=tol)
+    A, b, idx, x_all, iterations, reported, converged = solve_and_compare(solver)
+    assert solver.pcg.x.dtype == wp.float64
+    assert converged and reported <= tol
+    x = x_all[idx]
+    b_norm = np.linalg.norm(b)
+    true_rel = np.linalg.norm(b - A @ x) / b_norm
+    k_max = int(np.diff(A.indptr).max())
+    ratio = np.linalg.norm(abs(A) @ np.abs(x)) / b_norm
+    gap = math.sqrt((iterations + 1) * k_max) * 2.0**-53 * (1.0 + ratio)
+    assert true_rel <= tol + gap, f"true residual {true_rel:.3g} > {tol:g} + {gap:.3g}"
+    # the float32 solve of the same system stalls above it: the reason for the option
+    f32 = assembled(name, device, cg_tolerance=tol, cg_max_iterations=4 * iterations)
+    _, _, _, x32_all, _, _, _ = solve_and_compare(f32)
+    true32 = np.linalg.norm(b - A @ x32_all[idx]) / b_norm
+    print(f"{name}: float64 CG {iterations} iterations, true residual {true_rel:.2e}; float32 {true32:.2e}")
+    assert true32 > 10 * tol

@@ -80,6 +80,10 @@ class MPSParams:
     """How the CG iterations are driven (warp_mps.pcg): "none", "batch" (a captured graph of cg_check_every
     iterations), "while" (the whole loop on the device, one host read per solve; on CUDA with Warp 1.19 the
     dot products allocate inside the conditional body, so it falls back to "batch"), or "auto" = "batch"."""
+    cg_precision: str = "float32"
+    """Precision of the CG vectors, dots and scalars: "float32", or "float64" (the float32 matrix entries are
+    cast to float64 in the mat-vec): lifts the float32 floor of the true residual (~2e-5) for tolerances
+    below it. The particle state stays float32 (positions relative to a local origin, MPSSolver.origin)."""
     cg_fail_on_cap: bool = False
     """True: a CG stopped by the cap (not the tolerance) is an error; False: it is counted in the step stats."""
     relaxation: float = 0.2
@@ -120,6 +124,8 @@ class MPSParams:
         _check_range("cg_tolerance", self.cg_tolerance, 0.0, 0.1, open_lo=True)
         _check_range("cg_max_iterations", self.cg_max_iterations, 1, 10**7)
         _check_range("cg_check_every", self.cg_check_every, 1, 10**4)
+        if self.cg_precision not in ("float32", "float64"):
+            raise ParameterError(f"cg_precision = {self.cg_precision!r}: allowed values are float32, float64")
         if self.cg_graph not in ("auto", "none", "batch", "while"):
             raise ParameterError(f"cg_graph = {self.cg_graph!r}: allowed values are auto, none, batch, while")
         _check_range("relaxation", self.relaxation, 0.0, 2.0, open_lo=True)

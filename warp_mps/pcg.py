@@ -47,19 +47,26 @@ class PCGResult:
 class JacobiPCG:
     """Work vectors for systems of a fixed size n; `solve` takes the matrix of kernels.pressure."""
 
-    def __init__(self, n: int, *, device, graph: str = "none"):
+    def __init__(self, n: int, *, device, graph: str = "none", dtype=wp.float32):
         if graph not in GRAPH_MODES:
             raise ValueError(f"graph = {graph!r}: allowed values are {', '.join(GRAPH_MODES)}")
+        if dtype not in (wp.float32, wp.float64):
+            raise ValueError(f"dtype = {dtype!r}: allowed values are wp.float32, wp.float64")
         self.n = n
         self.device = device
         self.graph = graph
-        self.x = wp.zeros(n, dtype=float, device=device)
+        self.dtype = dtype
+        self.x = wp.zeros(n, dtype=dtype, device=device)
         self.r = wp.zeros_like(self.x)
         self.z = wp.zeros_like(self.x)
         self.p = wp.zeros_like(self.x)
         self.q = wp.zeros_like(self.x)
-        self.dots = wp.zeros(4, dtype=float, device=device)
-        self.scalars = wp.zeros(6, dtype=float, device=device)
+        self.dots = wp.zeros(4, dtype=dtype, device=device)
+        self.scalars = wp.zeros(6, dtype=dtype, device=device)
+        if dtype != wp.float32:
+            # the float32 right-hand side and inverse diagonal of the assembly, in the solve's precision
+            self._rhs = wp.zeros_like(self.x)
+            self._inv_diagonal = wp.zeros_like(self.x)
         self.status = wp.zeros(3, dtype=wp.int32, device=device)
         self.running = wp.zeros(1, dtype=wp.int32, device=device)
         self._dot_views = [self.dots[k : k + 1] for k in range(4)]
@@ -87,6 +94,10 @@ class JacobiPCG:
         The matrix arrays must be the same objects from call to call for the graphs to be reused.
         """
         matrix = (matrix_columns, matrix_counts, off_diagonal, diagonal)
+        if self.dtype != rhs.dtype:
+            wp.launch(K.cast_values, dim=self.n, inputs=[rhs, self._rhs], device=self.device)
+            wp.launch(K.cast_values, dim=self.n, inputs=[inv_diagonal, self._inv_diagonal], device=self.device)
+            rhs, inv_diagonal = self._rhs, self._inv_diagonal
         self.start(matrix, inv_diagonal, rhs, tolerance=tolerance, max_iterations=max_iterations)
         dev = self.device
         host_reads = 0
@@ -135,7 +146,7 @@ class JacobiPCG:
         wp.launch(
             K.init_scalars,
             dim=1,
-            inputs=[self.dots, tolerance, max_iterations],
+            inputs=[self.dots, self.dtype(tolerance), max_iterations],
             outputs=[self.scalars, self.status],
             device=dev,
         )

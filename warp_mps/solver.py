@@ -108,7 +108,8 @@ class MPSSolver:
         graph = params.cg_graph
         if graph == "auto":
             graph = "batch"  # "while" falls back to it on CUDA (warp_mps.pcg), and is no faster on the CPU
-        self.pcg = JacobiPCG(n, device=d, graph=graph)
+        cg_dtype = wp.float64 if params.cg_precision == "float64" else wp.float32
+        self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype)
 
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
@@ -387,7 +388,10 @@ class MPSSolver:
             max_iterations=p.cg_max_iterations,
             check_every=p.cg_check_every,
         )
-        wp.copy(self.pressure, self.pcg.x)
+        if self.pcg.dtype == wp.float32:
+            wp.copy(self.pressure, self.pcg.x)
+        else:
+            wp.launch(K.cast_values, dim=self.particle_count, inputs=[self.pcg.x, self.pressure], device=self.device)
         if p.clamp_negative_pressure:
             wp.launch(K.clamp_negative_pressure, dim=self.particle_count, inputs=[self.pressure], device=self.device)
         return result
