@@ -245,6 +245,21 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", default="docs/breaking")
     sw.add_argument("--jobs", type=_positive_int, default=1, help="cases run side by side, each in its own process")
     sw.add_argument("--quiet", action="store_true")
+    tr = sub.add_parser(
+        "tradeoff",
+        help="wall time against error over resolution, CG tolerance, Courant, precision, r_e (docs/tradeoff.md)",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
+    )
+    tr.add_argument("--device", default=None)
+    tr.add_argument(
+        "--grid",
+        nargs="+",
+        default=["resolution", "tolerance", "courant", "precision", "radii"],
+        help="knobs to vary about the baseline",
+    )
+    tr.add_argument("--out", default="docs/tradeoff", help="folder for the CSV and the Pareto plot")
+    tr.add_argument("--assets", default=None, help="folder of the reference CSVs (default: the checkout's assets/)")
+    tr.add_argument("--quiet", action="store_true")
     val = sub.add_parser(
         "validate",
         help="dam break vs Martin & Moyce, still-water pressure (docs/validation.md)",
@@ -274,6 +289,10 @@ def main(argv: list[str] | None = None) -> int:
             from .sweep import sweep
 
             return sweep(args)
+        if args.command == "tradeoff":
+            from .tradeoff import tradeoff
+
+            return tradeoff(args)
         if args.command == "validate":
             from .validate_cli import validate
 
