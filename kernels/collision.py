@@ -22,7 +22,7 @@ def apply_collisions(
     neighbor_counts: wp.array[wp.int32],
     collision_distance: float,
     restitution: float,
-    dt: float,
+    time_step: wp.array[float],
     positions_out: wp.array[wp.vec3],
     velocities_out: wp.array[wp.vec3],
 ):
@@ -50,4 +50,4 @@ def apply_collisions(
                     share = 1.0 + restitution
                 dv -= e_ij * (share * approach)
     velocities_out[i] = vi + dv
-    positions_out[i] = xi + dv * dt
+    positions_out[i] = xi + dv * time_step[0]  # [0] dt

@@ -17,7 +17,7 @@ def apply_pressure_gradient(
     kinds: wp.array[wp.int8],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
-    dt: float,
+    time_step: wp.array[float],
     positions: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
 ):
@@ -51,6 +51,7 @@ def apply_pressure_gradient(
             if w > 0.0:
                 grad += gradient_pair(p_i, pressure[j], r_ij, w)
     grad = grad * (float(c.dim) / c.n0_gradient)
+    dt = time_step[0]  # [0] dt, [1] 1/dt^2
     du = grad * (-dt / c.density)
     velocities[i] = vi + du
     positions[i] = xi + du * dt

@@ -17,7 +17,7 @@ def apply_viscosity_and_gravity(
     kinds: wp.array[wp.int8],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
-    dt: float,
+    time_step: wp.array[float],
     positions_star: wp.array[wp.vec3],
     velocities_star: wp.array[wp.vec3],
 ):
@@ -46,6 +46,7 @@ def apply_viscosity_and_gravity(
                 lap += (vj - vi) * w
         coef = 2.0 * float(c.dim) / (c.lambda_laplacian * c.n0_laplacian)
         acc += lap * (c.kinematic_viscosity * coef)
+    dt = time_step[0]  # [0] dt, [1] 1/dt^2: on the device, so a captured graph replays with each step's dt
     v_star = vi + acc * dt
     velocities_star[i] = v_star
     positions_star[i] = xi + v_star * dt

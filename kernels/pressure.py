@@ -32,7 +32,7 @@ def assemble_pressure_system(
     number_density: wp.array[float],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
-    inv_dt2: float,
+    time_step: wp.array[float],
     matrix_columns: wp.array2d[wp.int32],
     matrix_counts: wp.array[wp.int32],
     off_diagonal: wp.array2d[float],
@@ -52,6 +52,7 @@ def assemble_pressure_system(
         inv_diagonal[i] = 1.0
         rhs[i] = 0.0
         return
+    inv_dt2 = time_step[1]  # [0] dt, [1] 1/dt^2 (float32 of the host's float64)
     xi = positions[i]
     coef = 2.0 * float(c.dim) / (c.lambda_laplacian * c.n0_laplacian)
     a_ii = float(0.0)

@@ -160,6 +160,9 @@ def benchmark_state(
     }
     if p.collision:
         stages["collision"] = lambda: s._apply_collisions(dt)
+    stages["stages before the solve, launched"] = s._stages_before_solve
+    if s._stage_graphs is not None:
+        stages["stages before the solve, one graph"] = lambda: s._run_stages("before the solve", s._stages_before_solve)
     inner = {"CG mat-vec": 20, "number density": 5} if s.device.is_cuda else {}
     rows_out = {}
     for name, fn in stages.items():
@@ -174,6 +177,10 @@ def benchmark_state(
     # whole step last: it moves the state on
     step_times = _time(lambda: s.step(dt), repeat, s.device)
     rows_out["whole step"] = step_times
+    if s._stage_graphs is not None:
+        graphs, s._stage_graphs = s._stage_graphs, None
+        rows_out["whole step, no stage graphs"] = _time(lambda: s.step(dt), repeat, s.device)
+        s._stage_graphs = graphs
 
     def summary(ts):
         return {

@@ -84,6 +84,10 @@ class MPSParams:
     """Precision of the CG vectors, dots and scalars: "float32", or "float64" (the float32 matrix entries are
     cast to float64 in the mat-vec): lifts the float32 floor of the true residual (~2e-5) for tolerances
     below it. The particle state stays float32 (positions relative to a local origin, MPSSolver.origin)."""
+    stage_graphs: bool = True
+    """Capture the fixed-shape stages before and after the pressure solve (neighbour list to assembly;
+    pressure store, correction and health reduction) once as two graphs and replay them every step (CPU and
+    CUDA); False launches each kernel from Python. Bit-identical either way."""
     cg_fail_on_cap: bool = False
     """True: a CG stopped by the cap (not the tolerance) is an error; False: it is counted in the step stats."""
     relaxation: float = 0.2
@@ -135,7 +139,13 @@ class MPSParams:
         _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
         _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
         _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
-        for name in ("cg_fail_on_cap", "minimum_pressure_gradient", "clamp_negative_pressure", "collision"):
+        for name in (
+            "cg_fail_on_cap",
+            "minimum_pressure_gradient",
+            "clamp_negative_pressure",
+            "collision",
+            "stage_graphs",
+        ):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")
         for name in ("cg_max_iterations", "cg_check_every"):

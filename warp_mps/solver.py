@@ -111,6 +111,11 @@ class MPSSolver:
         cg_dtype = wp.float64 if params.cg_precision == "float64" else wp.float32
         self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype)
 
+        # [0] dt [s], [1] 1/dt^2: read by the kernels on the device, so the captured stage graphs replay each step's dt
+        self._time_step = wp.zeros(2, dtype=float, device=d)
+        self._time_step_host = wp.zeros(2, dtype=float, device="cpu", pinned=d.is_cuda)
+        self._stage_graphs: dict[str, object] | None = {} if params.stage_graphs else None
+
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
         self._counters = wp.zeros(2, dtype=wp.int32, device=d)
@@ -246,22 +251,52 @@ class MPSSolver:
         dt = self.next_time_step() if dt is None else dt
         if self.scene.wall_motion is not None:
             self._move_walls(self.time + dt)  # walls at t^{n+1}: the pressure solve sees where they will be
-        self._build_neighbors()
-        self._apply_explicit_forces(dt)  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
-        if self.params.collision:
-            self._apply_collisions(dt)  # short-range inelastic pairs (textbook; optional)
-        self._compute_number_density()  # n* at r* (eq. 5)
-        self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
-        self._assemble_pressure(dt)  # eq. 10 with the Laplacian model
+        self._set_time_step(dt)
+        self.grid.build(self.positions, self.search_radius)  # outside the graphs: it may reallocate
+        self._run_stages("before the solve", self._stages_before_solve)
         iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
-        self._correct(dt)  # pressure gradient (eq. 6) -> u, r at n+1
+        self._run_stages("after the solve", self._stages_after_solve)
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
         return StepStats(self.step_index, self.time, dt, iterations, residual, converged, max_speed)
 
+    def _stages_before_solve(self) -> None:
+        self._list_neighbors()
+        self._apply_explicit_forces()  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
+        if self.params.collision:
+            self._apply_collisions()  # short-range inelastic pairs (textbook; optional)
+        self._compute_number_density()  # n* at r* (eq. 5)
+        self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
+        self._assemble_pressure()  # eq. 10 with the Laplacian model
+
+    def _stages_after_solve(self) -> None:
+        self._store_pressure()
+        self._correct()  # pressure gradient (eq. 6) -> u, r at n+1
+        self._reduce_health()
+
+    def _run_stages(self, name: str, stages) -> None:
+        """The fixed-shape stages as one captured graph, replayed every step (params.stage_graphs), or launched."""
+        if self._stage_graphs is None:
+            stages()
+            return
+        graph = self._stage_graphs.get(name)
+        if graph is None:
+            with wp.ScopedCapture(device=self.device, force_module_load=True) as capture:
+                stages()
+            graph = self._stage_graphs[name] = capture.graph
+        wp.capture_launch(graph)
+
+    def _set_time_step(self, dt: float) -> None:
+        host = self._time_step_host.numpy()
+        host[0], host[1] = dt, 1.0 / (dt * dt)  # float32 of the float64 values, as a float kernel argument was
+        wp.copy(self._time_step, self._time_step_host)
+
     def _build_neighbors(self) -> None:
         self.grid.build(self.positions, self.search_radius)
+        self._list_neighbors()
+
+    def _list_neighbors(self) -> None:
         self._overflow.zero_()
         wp.launch(
             K.build_neighbor_list,
@@ -271,7 +306,9 @@ class MPSSolver:
             device=self.device,
         )
 
-    def _apply_explicit_forces(self, dt: float) -> None:
+    def _apply_explicit_forces(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         wp.launch(
             K.apply_viscosity_and_gravity,
             dim=self.particle_count,
@@ -282,13 +319,15 @@ class MPSSolver:
                 self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
-                dt,
+                self._time_step,
             ],
             outputs=[self.positions_star, self.velocities_star],
             device=self.device,
         )
 
-    def _apply_collisions(self, dt: float) -> None:
+    def _apply_collisions(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         # Gather from a copy of u*, r* so every thread sees the velocities before the stage.
         wp.copy(self._collision_positions, self.positions_star)
         wp.copy(self._collision_velocities, self.velocities_star)
@@ -304,7 +343,7 @@ class MPSSolver:
                 self.neighbor_counts,
                 self.params.collision_distance * l0,
                 self.params.restitution,
-                dt,
+                self._time_step,
             ],
             outputs=[self.positions_star, self.velocities_star],
             device=self.device,
@@ -343,7 +382,9 @@ class MPSSolver:
             device=self.device,
         )
 
-    def _assemble_pressure(self, dt: float) -> None:
+    def _assemble_pressure(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         wp.launch(
             K.assemble_pressure_system,
             dim=self.particle_count,
@@ -355,7 +396,7 @@ class MPSSolver:
                 self.number_density,
                 self.neighbors,
                 self.neighbor_counts,
-                1.0 / (dt * dt),
+                self._time_step,
             ],
             outputs=[
                 self.matrix_columns,
@@ -388,15 +429,20 @@ class MPSSolver:
             max_iterations=p.cg_max_iterations,
             check_every=p.cg_check_every,
         )
+        return result
+
+    def _store_pressure(self) -> None:
+        """P from the CG solution (cast from float64 with cg_precision = "float64"), clamped at 0 if asked."""
         if self.pcg.dtype == wp.float32:
             wp.copy(self.pressure, self.pcg.x)
         else:
             wp.launch(K.cast_values, dim=self.particle_count, inputs=[self.pcg.x, self.pressure], device=self.device)
-        if p.clamp_negative_pressure:
+        if self.params.clamp_negative_pressure:
             wp.launch(K.clamp_negative_pressure, dim=self.particle_count, inputs=[self.pressure], device=self.device)
-        return result
 
-    def _correct(self, dt: float) -> None:
+    def _correct(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         wp.launch(
             K.apply_pressure_gradient,
             dim=self.particle_count,
@@ -408,14 +454,13 @@ class MPSSolver:
                 self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
-                dt,
+                self._time_step,
             ],
             outputs=[self.positions, self.velocities],
             device=self.device,
         )
 
-    def _check_health(self, cg_converged: bool) -> float:
-        """One host read per step: the divergence guard (DESIGN.md, Errors) and the next step's speed."""
+    def _reduce_health(self) -> None:
         self._max_speed.zero_()
         self._counters.zero_()
         wp.launch(
@@ -425,6 +470,10 @@ class MPSSolver:
             outputs=[self._max_speed, self._counters],
             device=self.device,
         )
+
+    def _check_health(self, cg_converged: bool) -> float:
+        """One host read per step (of _reduce_health's counters): the divergence guard (DESIGN.md, Errors) and
+        the next step's speed."""
         max_speed = float(self._max_speed.numpy()[0])
         nonfinite, outside = (int(v) for v in self._counters.numpy())
         overflow = int(self._overflow.numpy()[0])
