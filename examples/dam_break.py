@@ -6,6 +6,7 @@ runs along the bed, climbs the right wall and falls back (paper Fig. 7). Frames 
 """
 
 import argparse
+import time
 
 import warp as wp
 
@@ -77,8 +78,16 @@ if __name__ == "__main__":
         )
         example.render()
         try:
+            start = time.perf_counter()
             for _ in trange(args.num_frames, desc="dam break", unit="frame", disable=args.verbose):
                 example.step()
                 example.render()
+            wall = time.perf_counter() - start
+            s = example.solver
+            print(
+                f"{s.particle_count:,} particles ({s.scene.fluid_count:,} fluid), {s.step_index} steps to t = "
+                f"{s.time:.3g} s in {wall:.1f} s with output on {s.device}: "
+                f"{1e3 * wall / max(s.step_index, 1):.2f} ms/step"
+            )
         finally:
             example.close()

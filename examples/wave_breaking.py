@@ -7,6 +7,7 @@ to HDF5 (`--h5`).
 """
 
 import argparse
+import time
 
 import warp as wp
 
@@ -91,8 +92,16 @@ if __name__ == "__main__":
         )
         example.render()
         try:
+            start = time.perf_counter()
             for _ in trange(args.num_frames, desc="wave breaking", unit="frame", disable=args.verbose):
                 example.step()
                 example.render()
+            wall = time.perf_counter() - start
+            s = example.solver
+            print(
+                f"{s.particle_count:,} particles ({s.scene.fluid_count:,} fluid), {s.step_index} steps to t = "
+                f"{s.time:.3g} s in {wall:.1f} s with output on {s.device}: "
+                f"{1e3 * wall / max(s.step_index, 1):.2f} ms/step"
+            )
         finally:
             example.close()
