@@ -11,6 +11,7 @@ from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
 from .dirichlet import count_dirichlet_rows, pin_pressure_reference
 from .explicit import apply_viscosity_and_gravity
+from .layout import compute_number_density_slot_major, multiply_pressure_matrix_slot_major, transpose_rows
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
 from .pcg import (
@@ -34,6 +35,9 @@ from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
+    "compute_number_density_slot_major",
+    "multiply_pressure_matrix_slot_major",
+    "transpose_rows",
     "cast_values",
     "DUMMY",
     "FLUID",

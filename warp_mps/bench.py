@@ -163,12 +163,48 @@ def benchmark_state(
     stages["stages before the solve, launched"] = s._stages_before_solve
     if s._stage_graphs is not None:
         stages["stages before the solve, one graph"] = lambda: s._run_stages("before the solve", s._stages_before_solve)
-    inner = {"CG mat-vec": 20, "number density": 5} if s.device.is_cuda else {}
+    # Layout study (kernels/layout.py): the same loops over slot-major copies of the list and the matrix.
+    n, m = s.particle_count, s.max_neighbors
+    nbr_t = wp.zeros((m, n), dtype=wp.int32, device=s.device)
+    cols_t = wp.zeros((m, n), dtype=wp.int32, device=s.device)
+    vals_t = wp.zeros((m, n), dtype=float, device=s.device)
+    wp.launch(K.transpose_rows, dim=n, inputs=[s.neighbors, s.neighbor_counts, nbr_t], device=s.device)
+    wp.launch(K.transpose_rows, dim=n, inputs=[s.matrix_columns, s.matrix_counts, cols_t], device=s.device)
+    wp.launch(K.transpose_rows, dim=n, inputs=[s.off_diagonal, s.matrix_counts, vals_t], device=s.device)
+    density_t = wp.zeros_like(s.number_density)
+    stages["number density, slot-major list"] = lambda: wp.launch(
+        K.compute_number_density_slot_major,
+        dim=n,
+        inputs=[s.positions_star, nbr_t, s.neighbor_counts, s.constants.radius_number_density],
+        outputs=[density_t],
+        device=s.device,
+    )
+    stages["CG mat-vec, slot-major matrix"] = lambda: wp.launch(
+        K.multiply_pressure_matrix_slot_major,
+        dim=n,
+        inputs=[cols_t, s.matrix_counts, vals_t, s.diagonal, pcg.p],
+        outputs=[pcg.q],
+        device=s.device,
+    )
+    inner = (
+        {
+            "CG mat-vec": 20,
+            "number density": 5,
+            "CG mat-vec, slot-major matrix": 20,
+            "number density, slot-major list": 5,
+        }
+        if s.device.is_cuda
+        else {}
+    )
     rows_out = {}
     for name, fn in stages.items():
         fn()  # warm
         rows_out[name] = _time(fn, repeat, s.device, inner.get(name, 1))
     cg = s.pcg.last
+    # the slot-major copies give the same numbers (else the timings compare different work)
+    s._compute_number_density()
+    stages["number density, slot-major list"]()
+    agrees = bool(np.array_equal(density_t.numpy(), s.number_density.numpy()))
     # the CG without its captured batches: the gain of the graphs
     graph_mode = pcg.graph
     pcg.graph = "none"
@@ -203,7 +239,6 @@ def benchmark_state(
         st[f"CG start + {iter_batch} iterations (uncaptured)"]["median_s"] / iter_batch
     )
     result["particle_steps_per_s"] = s.particle_count / st["whole step"]["median_s"]
-    n = s.particle_count
     # Compulsory traffic [B], each array element moved once (gathers of x / positions assumed cached):
     # mat-vec: counts, diagonal, x, y (4 B each per row) + column index and value per stored entry;
     # number density: positions (12 B) + count + n per particle, one 4 B index per listed neighbour.
@@ -211,7 +246,13 @@ def benchmark_state(
         "CG mat-vec": 16 * n + 8 * pairs["matrix"],
         "number density": 20 * n + 4 * pairs["list"],
     }
-    result["particles_per_s"] = {"number density": n / st["number density"]["median_s"]}
+    result["bytes"]["CG mat-vec, slot-major matrix"] = result["bytes"]["CG mat-vec"]
+    result["bytes"]["number density, slot-major list"] = result["bytes"]["number density"]
+    result["particles_per_s"] = {
+        k: n / st[k]["median_s"] for k in ("number density", "number density, slot-major list")
+    }
+    # the copies give the same numbers (else the timings compare different work)
+    result["slot_major_agrees"] = agrees
     result["interactions_per_s"] = {
         "neighbour list": pairs["list"] / st["neighbour list"]["median_s"],
         "number density": pairs["number_density"] / st["number density"]["median_s"],
