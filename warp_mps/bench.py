@@ -21,20 +21,17 @@ __all__ = ["bench", "benchmark_state"]
 
 
 def _resolution_for(count: int, dim: int, base) -> int:
-    """Smallest a/l0 whose dam-break scene holds at least `count` particles."""
+    """a/l0 whose dam-break scene holds about `count` particles (within a few per cent): from a small scene,
+    scaled by (count / size)^(1/dim) and corrected twice at the size reached (walls make it grow slower)."""
     from .scenes import build_scene
-
-    lo, hi = 2, 4
 
     def size(res: int) -> int:
         return build_scene("dam_break", base.replace(particle_spacing=0.146 / res), **_options(dim)).particle_count
 
-    while size(hi) < count:
-        lo, hi = hi, hi * 2
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        lo, hi = (mid, hi) if size(mid) < count else (lo, mid)
-    return hi
+    res = 8
+    for _ in range(3):
+        res = max(2, round(res * (count / size(res)) ** (1.0 / dim)))
+    return res
 
 
 def _options(dim: int) -> dict:
