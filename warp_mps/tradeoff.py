@@ -13,6 +13,7 @@ from __future__ import annotations
 import csv
 import json
 import sys
+import time
 from pathlib import Path
 
 __all__ = ["GRIDS", "tradeoff"]
@@ -40,16 +41,22 @@ def run_pair(label: str, resolution: int, changes: dict, *, device=None, assets=
     from .validation import run_dam_break, run_still_water
 
     params = _params(changes)
+    # Process CPU time beside wall time: on a shared CPU it is the cost of the run itself (Warp's CPU
+    # kernels run on the calling thread); on a GPU the wall time is the cost.
+    cpu0 = time.process_time()
     dam = run_dam_break(resolution, device=device, params=params, assets=assets)
+    cpu1 = time.process_time()
     depth = 0.2
     water_resolution = max(4, round(depth / (0.146 / resolution)))
     still = run_still_water(water_resolution, device=device, params=params, depth=depth, width=depth)
+    cpu2 = time.process_time()
     return {
         "label": label,
         "a_over_l0": resolution,
         "changes": json.dumps(changes),
         "front_rms": dam.front["rms"],
         "dam_seconds": dam.wall_seconds,
+        "dam_cpu_seconds": cpu1 - cpu0,
         "dam_steps": dam.steps,
         "dam_mean_cg_iterations": dam.mean_cg_iterations,
         "dam_max_n_deviation": dam.max_n_deviation,
@@ -57,12 +64,13 @@ def run_pair(label: str, resolution: int, changes: dict, *, device=None, assets=
         "pressure_scatter": still.scatter,
         "volume_drift": abs(still.mean_n_ratio - 1.0),
         "still_seconds": still.wall_seconds,
+        "still_cpu_seconds": cpu2 - cpu1,
         "h_over_l0": water_resolution,
         "device": dam.device,
     }
 
 
-def _plot(rows, path):
+def _plot(rows, path, cost: str = "seconds"):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -73,8 +81,8 @@ def _plot(rows, path):
     for ax, (x, y, ylabel) in zip(
         axes,
         (
-            ("dam_seconds", "front_rms", "dam-break front RMS of Z - Z_exp (T <= 3)"),
-            ("still_seconds", "pressure_scatter", "still-water pressure scatter / (rho g h)"),
+            (f"dam_{cost}", "front_rms", "dam-break front RMS of Z - Z_exp (T <= 3)"),
+            (f"still_{cost}", "pressure_scatter", "still-water pressure scatter / (rho g h)"),
         ),
         strict=True,
     ):
@@ -99,7 +107,8 @@ def _plot(rows, path):
                 best = py
         ax.plot(*zip(*front, strict=True), "k--", lw=0.8, label="Pareto front")
         ax.set_xscale("log")
-        ax.set(xlabel=f"wall time [s] ({rows[0]['device']})", ylabel=ylabel)
+        what = "CPU time of the process" if cost == "cpu_seconds" else "wall time"
+        ax.set(xlabel=f"{what} [s] ({rows[0]['device']})", ylabel=ylabel)
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7)
     fig.tight_layout()
@@ -130,12 +139,17 @@ def tradeoff(args) -> int:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
-    _plot(rows, out / "tradeoff.png")
-    print("| run | front RMS | dam-break wall [s] | steps | CG it./step | bottom error | scatter | volume drift |")
-    print("|---|---|---|---|---|---|---|---|")
+    cost = "cpu_seconds" if rows[0]["device"] == "cpu" else "seconds"
+    _plot(rows, out / "tradeoff.png", cost)
+    print(
+        "| run | front RMS | dam-break wall [s] | its CPU time [s] | steps | CG it./step | bottom error | scatter "
+        "| volume drift |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
-            f"| {r['label']} | {r['front_rms']:.3f} | {r['dam_seconds']:.1f} | {r['dam_steps']} | "
+            f"| {r['label']} | {r['front_rms']:.3f} | {r['dam_seconds']:.1f} | {r['dam_cpu_seconds']:.1f} | "
+            f"{r['dam_steps']} | "
             f"{r['dam_mean_cg_iterations']:.0f} | {100 * r['bottom_error']:.1f} % | "
             f"{100 * r['pressure_scatter']:.1f} % | {r['volume_drift']:.1e} |"
         )
