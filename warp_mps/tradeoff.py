@@ -16,7 +16,11 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 __all__ = ["GRIDS", "tradeoff"]
+
+REFERENCE = ("reference: a/l0 = 40, courant = 0.05, cg_tolerance = 1e-7", 40, {"courant": 0.05, "cg_tolerance": 1e-7})
 
 # knob -> [(label, a/l0, parameter changes)]
 GRIDS: dict[str, list[tuple[str, int, dict]]] = {
@@ -37,7 +41,8 @@ def _params(changes: dict):
     return MPSParams(**PRESETS[preset], **changes)
 
 
-def run_pair(label: str, resolution: int, changes: dict, *, device=None, assets=None) -> dict:
+def run_pair(label: str, resolution: int, changes: dict, *, device=None, assets=None):
+    """(the dam-break result, the row of figures) of one knob setting."""
     from .validation import run_dam_break, run_still_water
 
     params = _params(changes)
@@ -50,7 +55,7 @@ def run_pair(label: str, resolution: int, changes: dict, *, device=None, assets=
     water_resolution = max(4, round(depth / (0.146 / resolution)))
     still = run_still_water(water_resolution, device=device, params=params, depth=depth, width=depth)
     cpu2 = time.process_time()
-    return {
+    return dam, {
         "label": label,
         "a_over_l0": resolution,
         "changes": json.dumps(changes),
@@ -76,30 +81,21 @@ def _plot(rows, path, cost: str = "seconds"):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
-    knobs = sorted({r["knob"] for r in rows})
-    for ax, (x, y, ylabel) in zip(
-        axes,
-        (
-            (f"dam_{cost}", "front_rms", "dam-break front RMS of Z - Z_exp (T <= 3)"),
-            (f"still_{cost}", "pressure_scatter", "still-water pressure scatter / (rho g h)"),
-        ),
-        strict=True,
-    ):
+    fig, axes = plt.subplots(1, 3, figsize=(16, 4.8))
+    knobs = list(dict.fromkeys(r["knob"] for r in rows))
+    panels = (
+        (f"dam_{cost}", "front_rms", "front RMS of Z - Z_exp, Martin & Moyce (T <= 3)", False),
+        (f"dam_{cost}", "front_vs_reference", "front RMS of Z - Z_reference (finest run)", False),
+        (f"still_{cost}", "pressure_scatter", "still-water pressure scatter / (rho g h)", True),
+    )
+    for ax, (x, y, ylabel, log_y) in zip(axes, panels, strict=True):
         for k, knob in enumerate(knobs):
-            sel = [r for r in rows if r["knob"] == knob or r["knob"] == "baseline"]
-            ax.scatter(
-                [r[x] for r in sel if r["knob"] == knob],
-                [r[y] for r in sel if r["knob"] == knob],
-                s=40,
-                color=f"C{k}",
-                label=knob,
-            )
+            sel = [r for r in rows if r["knob"] == knob and r[y] > 0]
+            ax.scatter([r[x] for r in sel], [r[y] for r in sel], s=40, color=f"C{k}", label=knob)
             for r in sel:
-                if r["knob"] == knob:
-                    ax.annotate(r["label"], (r[x], r[y]), fontsize=6, xytext=(3, 3), textcoords="offset points")
+                ax.annotate(r["label"][:34], (r[x], r[y]), fontsize=6, xytext=(3, 3), textcoords="offset points")
         # the Pareto front: no other run is both faster and more accurate
-        pts = sorted((r[x], r[y]) for r in rows)
+        pts = sorted((r[x], r[y]) for r in rows if r[y] > 0)
         front, best = [], float("inf")
         for px, py in pts:
             if py < best:
@@ -107,10 +103,12 @@ def _plot(rows, path, cost: str = "seconds"):
                 best = py
         ax.plot(*zip(*front, strict=True), "k--", lw=0.8, label="Pareto front")
         ax.set_xscale("log")
+        if log_y:
+            ax.set_yscale("log")
         what = "CPU time of the process" if cost == "cpu_seconds" else "wall time"
         ax.set(xlabel=f"{what} [s] ({rows[0]['device']})", ylabel=ylabel)
         ax.grid(alpha=0.3, which="both")
-        ax.legend(fontsize=7)
+    axes[0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 
@@ -125,14 +123,22 @@ def tradeoff(args) -> int:
     unknown = [g for g in args.grid if g not in GRIDS]
     if unknown:
         raise ValueError(f"--grid {unknown}: allowed values are {', '.join(GRIDS)}")
-    jobs = [("baseline", "baseline (defaults)", 20, {})]
+    # The finest, most careful run first: the other fronts are also measured against it (self-convergence;
+    # Martin & Moyce's front lags every MPS front by the gate's opening, so the experiment alone cannot
+    # rank resolutions).
+    jobs = [("reference", REFERENCE[0], REFERENCE[1], REFERENCE[2]), ("baseline", "baseline (defaults)", 20, {})]
     for knob in args.grid:
         for label, res, changes in GRIDS[knob]:
             if not (res == 20 and not changes):
                 jobs.append((knob, label, res, changes))
     rows = []
+    reference = None
     for knob, label, res, changes in tqdm(jobs, desc="tradeoff", unit="run", disable=args.quiet):
-        row = {"knob": knob, **run_pair(label, res, changes, device=args.device, assets=args.assets)}
+        dam, figures = run_pair(label, res, changes, device=args.device, assets=args.assets)
+        reference = reference or dam
+        early = dam.T <= 3.0
+        deviation = dam.Z[early] - np.interp(dam.T[early], reference.T, reference.Z)
+        row = {"knob": knob, **figures, "front_vs_reference": float(np.sqrt(np.mean(deviation**2)))}
         rows.append(row)
         print(json.dumps(row), file=sys.stderr)
         with open(out / "tradeoff.csv", "w", newline="") as f:  # rewritten after each run: nothing lost
@@ -142,13 +148,14 @@ def tradeoff(args) -> int:
     cost = "cpu_seconds" if rows[0]["device"] == "cpu" else "seconds"
     _plot(rows, out / "tradeoff.png", cost)
     print(
-        "| run | front RMS | dam-break wall [s] | its CPU time [s] | steps | CG it./step | bottom error | scatter "
-        "| volume drift |"
+        "| run | front RMS vs experiment | vs finest run | dam-break wall [s] | its CPU time [s] | steps "
+        "| CG it./step | bottom error | scatter | volume drift |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for r in rows:
         print(
-            f"| {r['label']} | {r['front_rms']:.3f} | {r['dam_seconds']:.1f} | {r['dam_cpu_seconds']:.1f} | "
+            f"| {r['label']} | {r['front_rms']:.3f} | {r['front_vs_reference']:.3f} | {r['dam_seconds']:.1f} | "
+            f"{r['dam_cpu_seconds']:.1f} | "
             f"{r['dam_steps']} | "
             f"{r['dam_mean_cg_iterations']:.0f} | {100 * r['bottom_error']:.1f} % | "
             f"{100 * r['pressure_scatter']:.1f} % | {r['volume_drift']:.1e} |"
