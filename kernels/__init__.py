@@ -29,6 +29,7 @@ from .pressure import (
     initial_pressure_guess,
     multiply_pressure_matrix,
 )
+from .thermal import THERMAL_ADIABATIC, THERMAL_FIXED, THERMAL_FREE, ThermalConstants, conduct_heat
 from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
@@ -37,6 +38,10 @@ __all__ = [
     "FLUID",
     "WALL",
     "MPSConstants",
+    "THERMAL_ADIABATIC",
+    "THERMAL_FIXED",
+    "THERMAL_FREE",
+    "ThermalConstants",
     "WavemakerConstants",
     "apply_wall_motion",
     "apply_collisions",
@@ -48,6 +53,7 @@ __all__ = [
     "compute_alpha",
     "compute_beta",
     "compute_number_density",
+    "conduct_heat",
     "count_dirichlet_rows",
     "detect_free_surface",
     "divergence_pair",

@@ -192,6 +192,14 @@ BAD_PARAMS = {
     "neighbor_skin": (float("nan"), "neighbor_skin = nan: must be a finite number"),
     "neighbor_capacity_factor": (0.5, "neighbor_capacity_factor = 0.5: allowed range is [1, 10]"),
     "max_speed": (-1.0, "max_speed = -1.0: allowed range is (0, inf]"),
+    # issue 7
+    "thermal_conductivity": (-0.6, "thermal_conductivity = -0.6: allowed range is [0, 10000]"),
+    "specific_heat": (0.0, "specific_heat = 0.0: allowed range is (0, 1e+06]"),
+    "heat_source": (float("inf"), "heat_source = inf: must be a finite number"),
+    "mafl_scheme": ("central", "mafl_scheme = 'central': allowed values are upwind, quick, quickest"),
+    "mafl_grid_spacing": (3.0, "mafl_grid_spacing = 3.0: allowed range is [0.25, 2]"),
+    "mafl_interpolation_radius": (1.0, "mafl_interpolation_radius = 1.0: allowed range is [1.5, 3]"),
+    "relocation_fraction": (1.5, "relocation_fraction = 1.5: allowed range is [0, 1]"),
 }
 
 

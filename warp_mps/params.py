@@ -16,7 +16,12 @@ __all__ = [
     "PRESETS",
     "lattice_constants",
     "ParameterError",
+    "MAFL_SCHEMES",
 ]
+
+
+MAFL_SCHEMES = ("upwind", "quick", "quickest")
+"""1D schemes of the MAFL local grid (issue 7), in the order of their kernel codes (kernels.mafl)."""
 
 
 class ParameterError(ValueError):
@@ -104,6 +109,26 @@ class MPSParams:
     max_speed: float = 100.0
     """Fluid speed [m/s] above which the run is stopped as diverged."""
 
+    # -- issue 7: energy equation (eq. 3) and MPS-MAFL (paper section 3); used only by scenes that declare
+    # 'temperature' or a relocation policy (warp_mps.thermal, warp_mps.mafl) -----------------------------
+    thermal_conductivity: float = 0.598
+    """k of eq. 3 [W/(m K)] (water at 20 C)."""
+    specific_heat: float = 4182.0
+    """C_p of eq. 3 [J/(kg K)] (water at 20 C); rho is `density`."""
+    heat_source: float = 0.0
+    """S of eq. 3: volumetric heat source in the fluid [W/m^3]."""
+    mafl_scheme: str = "quick"
+    """1D scheme on the MAFL local grid: "upwind" (first order), "quick" (Leonard's QUICK faces, explicit
+    Euler) or "quickest" (QUICK with Leonard's time-accurate terms)."""
+    mafl_grid_spacing: float = 1.0
+    """Spacing of the MAFL local grid / l0 (the grid widens to the relocation distance where that is larger,
+    so the Courant number on it stays <= 1)."""
+    mafl_interpolation_radius: float = 2.1
+    """Radius / l0 of the moving-least-squares fit that gives the values at the local grid points."""
+    relocation_fraction: float = 1.0
+    """theta of the "ale" relocation: points go back theta of their Lagrangian displacement (0: Lagrangian,
+    1: Eulerian)."""
+
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
             raise ParameterError(f"dim = {self.dim!r}: allowed values are 2, 3")
@@ -129,6 +154,15 @@ class MPSParams:
         _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
         _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
         _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
+        # issue 7
+        _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
+        _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)
+        _check_range("heat_source", self.heat_source, -1.0e12, 1.0e12)
+        if self.mafl_scheme not in MAFL_SCHEMES:
+            raise ParameterError(f"mafl_scheme = {self.mafl_scheme!r}: allowed values are {', '.join(MAFL_SCHEMES)}")
+        _check_range("mafl_grid_spacing", self.mafl_grid_spacing, 0.25, 2.0)
+        _check_range("mafl_interpolation_radius", self.mafl_interpolation_radius, 1.5, 3.0)
+        _check_range("relocation_fraction", self.relocation_fraction, 0.0, 1.0)
         for name in ("cg_fail_on_cap", "minimum_pressure_gradient", "clamp_negative_pressure", "collision"):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")

@@ -36,13 +36,22 @@ class Scene:
     """Fluid leaving the box [domain_lower, domain_upper] stops the run [m]."""
     domain_upper: np.ndarray
     physics: frozenset[str]
-    """What the scene needs: 'gravity', 'viscosity' (later: 'moving_walls', 'temperature', ...)."""
+    """What the scene needs: 'gravity', 'viscosity', 'moving_walls', 'temperature' (eq. 3, warp_mps.thermal)."""
     options: Any
     info: dict
     moving_indices: np.ndarray | None = None
     """Particles whose motion is prescribed (kind wall or dummy), e.g. a wavemaker; None: all walls fixed."""
     wall_motion: Any = None
     """The prescription (warp_mps.wavemaker.WavemakerMotion) for moving_indices."""
+    # issue 7: energy equation and MPS-MAFL
+    temperature: np.ndarray | None = None
+    """(N,) initial temperature [K], required when physics holds 'temperature' (warp_mps.thermal)."""
+    thermal_conditions: np.ndarray | None = None
+    """(N,) int8 per particle: 0 fluid, 1 wall at fixed temperature, 2 adiabatic wall; None: walls fixed."""
+    relocation: str | None = None
+    """MPS-MAFL relocation policy after each Lagrangian step (warp_mps.mafl.RELOCATION_POLICIES): None (pure
+    MPS, no MAFL stage), "lagrangian" (zero relocation), "eulerian" (back to the previous positions) or
+    "ale" (back by params.relocation_fraction of the Lagrangian displacement)."""
 
     @property
     def particle_count(self) -> int:

@@ -55,6 +55,7 @@ class MPSSolver:
         self.device = wp.get_device(device)
         self.lattice: LatticeConstants = lattice_constants(params)
         validate_run(scene, params, self.lattice, with_viscosity="viscosity" in scene.physics)  # before any kernel
+        self._validate_issue7(scene, params)
         self.constants = self._make_constants()
         self.time = 0.0
         self.step_index = 0
@@ -108,6 +109,19 @@ class MPSSolver:
         candidates = np.flatnonzero(solved)
         self.pressure_reference = int(candidates[np.argmax(scene.positions[candidates, 1])])
         self._dirichlet_count = wp.zeros(1, dtype=wp.int32, device=d)
+        # Issue 7 stages, built only when the scene declares them: temperature (eq. 3) and MPS-MAFL.
+        self.thermal = None
+        if "temperature" in scene.physics:
+            from .thermal import ThermalField
+
+            self.thermal = ThermalField(
+                scene.temperature,
+                scene.kinds,
+                params=params,
+                lattice=self.lattice,
+                conditions=scene.thermal_conditions,
+                device=d,
+            )
         self._lower = wp.vec3(*scene.domain_lower)
         self._upper = wp.vec3(*scene.domain_upper)
         log.info(
@@ -122,6 +136,24 @@ class MPSSolver:
         )
 
     # -- set-up ---------------------------------------------------------------------------------------
+    @staticmethod
+    def _validate_issue7(scene: Scene, params: MPSParams) -> None:
+        """Temperature input and the explicit conduction limit, refused before any kernel (DESIGN.md, Errors)."""
+        if "temperature" not in scene.physics:
+            return
+        from .params import ParameterError
+        from .thermal import check_temperature, thermal_time_step_limit
+
+        if scene.temperature is None:
+            raise ParameterError("scene.temperature = None: a scene declaring 'temperature' needs (N,) values [K]")
+        check_temperature(scene.temperature, scene.thermal_conditions, scene.kinds)
+        limit = thermal_time_step_limit(params, lattice_constants(params))
+        if params.fixed_time_step > limit:
+            raise ParameterError(
+                f"fixed_time_step = {params.fixed_time_step!r}: must be <= {limit:.4g} s, the explicit conduction "
+                "limit min(0.2 l0^2, lambda / (4 d)) / alpha of eq. 3 (warp_mps.thermal)"
+            )
+
     def _make_constants(self) -> K.MPSConstants:
         p, lat = self.params, self.lattice
         l0 = p.particle_spacing
@@ -209,6 +241,8 @@ class MPSSolver:
             dt = min(dt, math.sqrt(p.courant * p.particle_spacing / p.gravity))
         if "viscosity" in self.scene.physics:
             dt = min(dt, viscous_time_step_limit(p, self.lattice))
+        if self.thermal is not None:
+            dt = min(dt, self.thermal.time_step_limit)
         return dt
 
     def advance_to(self, target_time: float, on_step=None) -> StepStats | None:
@@ -232,6 +266,8 @@ class MPSSolver:
         if self.scene.wall_motion is not None:
             self._move_walls(self.time + dt)  # walls at t^{n+1}: the pressure solve sees where they will be
         self._build_neighbors()
+        if self.thermal is not None:
+            self._conduct_heat(dt)  # eq. 3 at r^n: T^{n+1} carried by the particles
         self._apply_explicit_forces(dt)  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
         if self.params.collision:
             self._apply_collisions(dt)  # short-range inelastic pairs (textbook; optional)
@@ -255,6 +291,9 @@ class MPSSolver:
             outputs=[self.neighbors, self.neighbor_counts, self._overflow],
             device=self.device,
         )
+
+    def _conduct_heat(self, dt: float) -> None:
+        self.thermal.conduct(self.positions, self.neighbors, self.neighbor_counts, dt)
 
     def _apply_explicit_forces(self, dt: float) -> None:
         wp.launch(
@@ -463,7 +502,7 @@ class MPSSolver:
         Copies on every device: on the CPU wp.array.numpy() is a view of the live array, which the next
         step would change under the caller.
         """
-        return {
+        snap = {
             "positions": self.positions.numpy().copy(),
             "velocities": self.velocities.numpy().copy(),
             "pressure": self.pressure.numpy().copy(),
@@ -472,3 +511,6 @@ class MPSSolver:
             "kinds": self.scene.kinds,
             "ids": self.ids,
         }
+        if self.thermal is not None:
+            snap["temperature"] = self.thermal.numpy()  # [K]; the H5Part frames carry it (DESIGN.md)
+        return snap

@@ -1,0 +1,76 @@
+"""Energy equation (eq. 3) with the Laplacian model (eq. 8): explicit heat conduction between particles.
+
+Paper eq. 3: DT/Dt = k / (rho C_p) lap T + S / (rho C_p). The Lagrangian derivative is the particle's own
+rate (the particles carry T), so one explicit step is T_i += dt (alpha <lap T>_i + S / (rho C_p)), with
+alpha = k / (rho C_p) and <lap T>_i the Laplacian model of eq. 8 (r_e = radius_laplacian, n0 and lambda
+of the same radius, eq. 9).
+"""
+
+import warp as wp
+
+from .constants import FLUID
+from .weight import weight
+
+wp.set_module_options({"enable_backward": False})
+
+THERMAL_FREE = wp.constant(0)
+"""Evolves by eq. 3 (fluid particles)."""
+THERMAL_FIXED = wp.constant(1)
+"""Wall or dummy particle at a fixed temperature: a Dirichlet value in the neighbours' sums."""
+THERMAL_ADIABATIC = wp.constant(2)
+"""Wall or dummy particle that exchanges no heat: left out of the neighbours' sums (zero flux, eq. 8 pairs)."""
+
+
+@wp.struct
+class ThermalConstants:
+    """Constants of eq. 3 and its Laplacian (eq. 8), SI units, filled once by warp_mps.thermal."""
+
+    radius: float  # r_e [m] of eq. 8
+    laplacian_scale: float  # 2 d / (lambda n0) of eq. 8 [1/m^2]
+    diffusivity: float  # alpha = k / (rho C_p) [m^2/s]
+    source_rate: float  # S / (rho C_p) [K/s]
+
+
+@wp.kernel
+def conduct_heat(
+    c: ThermalConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    conditions: wp.array[wp.int8],
+    temperature: wp.array[float],
+    compensation: wp.array[float],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    dt: float,
+    temperature_out: wp.array[float],
+    compensation_out: wp.array[float],
+):
+    """Eq. 3 explicit: T_i <- T_i + dt (alpha <lap T>_i + S / (rho C_p)), <lap T> of eq. 8, for fluid i.
+
+    Walls (paper 2.5 for the layers): a THERMAL_FIXED neighbour enters with its stored temperature (the
+    Dirichlet value), a THERMAL_ADIABATIC one is left out (no pair term, so no flux through it). Pair terms
+    (T_j - T_i) w_ij are antisymmetric, so fluid-fluid exchange conserves sum_i T_i exactly (up to round-off).
+    Gather into temperature_out: every thread reads the old field only.
+
+    The increment dt alpha <lap T> is often far below the float32 spacing of T (1e-6 K against 3e-5 K at
+    300 K): a plain T + dT would round it off and stall the approach to a steady state. The sum is
+    compensated (Kahan): `compensation` carries the low-order part lost by the previous update.
+    """
+    i = wp.tid()
+    ti = temperature[i]
+    if kinds[i] != FLUID:
+        temperature_out[i] = ti
+        compensation_out[i] = 0.0
+        return
+    xi = positions[i]
+    s = float(0.0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[i, k]
+        if conditions[j] != THERMAL_ADIABATIC:
+            w = weight(wp.length(positions[j] - xi), c.radius)
+            if w > 0.0:
+                s += (temperature[j] - ti) * w
+    y = dt * (c.diffusivity * c.laplacian_scale * s + c.source_rate) - compensation[i]
+    t_new = ti + y
+    compensation_out[i] = (t_new - ti) - y
+    temperature_out[i] = t_new
