@@ -11,6 +11,7 @@ from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
 from .dirichlet import count_dirichlet_rows, pin_pressure_reference
 from .explicit import apply_viscosity_and_gravity
+from .mafl import MAFLConstants, compute_relocation, convect_mafl, relocate_points
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
 from .pcg import (
@@ -37,6 +38,7 @@ __all__ = [
     "DUMMY",
     "FLUID",
     "WALL",
+    "MAFLConstants",
     "MPSConstants",
     "THERMAL_ADIABATIC",
     "THERMAL_FIXED",
@@ -53,6 +55,8 @@ __all__ = [
     "compute_alpha",
     "compute_beta",
     "compute_number_density",
+    "compute_relocation",
+    "convect_mafl",
     "conduct_heat",
     "count_dirichlet_rows",
     "detect_free_surface",
@@ -66,6 +70,7 @@ __all__ = [
     "multiply_pressure_matrix",
     "pin_pressure_reference",
     "reduce_step_health",
+    "relocate_points",
     "residual",
     "start_iteration",
     "update_direction",

@@ -117,9 +117,10 @@ class MPSParams:
     """C_p of eq. 3 [J/(kg K)] (water at 20 C); rho is `density`."""
     heat_source: float = 0.0
     """S of eq. 3: volumetric heat source in the fluid [W/m^3]."""
-    mafl_scheme: str = "quick"
-    """1D scheme on the MAFL local grid: "upwind" (first order), "quick" (Leonard's QUICK faces, explicit
-    Euler) or "quickest" (QUICK with Leonard's time-accurate terms)."""
+    mafl_scheme: str = "quickest"
+    """1D scheme on the MAFL local grid (kernels.mafl): "upwind" (first order), "quickest" (QUICK faces with
+    Leonard's time-accurate terms, third order) or "quick" (QUICK's steady faces with one explicit Euler step:
+    anti-diffusive, -C/2 |u| l0, so unstable for pure convection; kept to show it, docs/mafl.md)."""
     mafl_grid_spacing: float = 1.0
     """Spacing of the MAFL local grid / l0 (the grid widens to the relocation distance where that is larger,
     so the Courant number on it stays <= 1)."""

@@ -48,15 +48,21 @@ class ConductionResult:
     """[K]"""
 
 
-def static_neighbors(points: np.ndarray, radius: float, dim: int, device) -> tuple[wp.array, wp.array, wp.array]:
-    """(positions, neighbours, counts) of fixed points (N, 3) [m] within `radius` [m] (kernels.build_neighbor_list)."""
+def static_neighbors(
+    points: np.ndarray, radius: float, dim: int, device, *, max_neighbors: int | None = None
+) -> tuple[wp.array, wp.array, wp.array]:
+    """(positions, neighbours, counts) of fixed points (N, 3) [m] within `radius` [m] (kernels.build_neighbor_list).
+
+    max_neighbors: slots per point; None: the count on a lattice of the points' smallest x spacing, plus 8."""
     positions = wp.array(points.astype(np.float32), dtype=wp.vec3, device=device)
     extent = points.max(axis=0) - points.min(axis=0)
     dims = [int(min(max(math.ceil(e / radius) + 1, 3), 256)) for e in extent]
     if dim == 2:
         dims[2] = 1
-    ratio = radius / float(np.min(np.diff(np.unique(points[:, 0]))))
-    slots = lattice_sums(dim, ratio)[0] + 8
+    if max_neighbors is None:
+        ratio = radius / float(np.min(np.diff(np.unique(points[:, 0]))))
+        max_neighbors = lattice_sums(dim, ratio)[0] + 8
+    slots = max_neighbors
     grid = wp.HashGrid(*dims, device=device)
     grid.build(positions, radius)
     neighbors = wp.zeros((len(points), slots), dtype=wp.int32, device=device)
