@@ -48,6 +48,9 @@ class MAFLConstants:
     grid_spacing: float  # smallest local-grid spacing ds [m]
     fit_radius: float  # radius of the least-squares fit [m]
     scheme: int  # SCHEME_*
+    limiter: int  # 1: Leonard's ULTIMATE limiter on every face (no new extrema)
+    full_support: float  # sum of fit weights around a point inside a perfect lattice
+    support_threshold: float  # a grid point with less than this fraction of full_support lies outside the fluid
 
 
 @wp.func
@@ -137,7 +140,8 @@ def interpolate_at(
     use_vector: int,
 ):
     """Moving-least-squares value of the scalar and vector fields at grid point xg, from fluid point i and its
-    fluid neighbours within fit_radius of xg: quadratic, else linear, else the weighted mean."""
+    fluid neighbours within fit_radius of xg: quadratic, else linear, else the weighted mean. Also returns the
+    fit's support sum_j w_j / full_support (about 1 inside the fluid, 1/2 on a plane free surface or wall)."""
     inv = 1.0 / c.scale
     m = mat10()
     wsum = float(0.0)
@@ -166,7 +170,7 @@ def interpolate_at(
                 s = scalar[i]
             if use_vector != 0:
                 v = vector[i]
-            return s, v
+            return s, v, 0.0
         z = vec10()
         z[0] = 1.0 / wsum  # the weighted mean
     for k in range(count + 1):
@@ -182,28 +186,43 @@ def interpolate_at(
                     s += a * scalar[j]
                 if use_vector != 0:
                     v += a * vector[j]
-    return s, v
+    return s, v, wsum / c.full_support
 
 
 @wp.func
-def face_value(scheme: int, courant: float, phi_u: float, phi_c: float, phi_d: float):
-    """Value on the face between c (upstream) and d, with u upstream of c (module docstring)."""
-    if scheme == SCHEME_UPWIND:
-        return phi_c
+def face_value(scheme: int, limiter: int, courant: float, phi_u: float, phi_c: float, phi_d: float):
+    """Value on the face between c (upstream) and d, with u upstream of c (module docstring).
+
+    With `limiter`, Leonard's ULTIMATE (1991) bounds it in normalised variables phi~ = (phi - phi_u) /
+    (phi_d - phi_u): upwind (phi_c) where c is a local extremum (phi~_c outside [0, 1]), else phi~_f clipped to
+    [phi~_c, min(1, phi~_c / C)], which keeps the explicit update free of new extrema."""
+    f = phi_c
     if scheme == SCHEME_QUICK:
-        return 0.75 * phi_c + 0.375 * phi_d - 0.125 * phi_u
-    return (
-        0.5 * (phi_d + phi_c)
-        - 0.5 * courant * (phi_d - phi_c)
-        - (1.0 - courant * courant) / 6.0 * (phi_d - 2.0 * phi_c + phi_u)
-    )
+        f = 0.75 * phi_c + 0.375 * phi_d - 0.125 * phi_u
+    elif scheme == SCHEME_QUICKEST:
+        f = (
+            0.5 * (phi_d + phi_c)
+            - 0.5 * courant * (phi_d - phi_c)
+            - (1.0 - courant * courant) / 6.0 * (phi_d - 2.0 * phi_c + phi_u)
+        )
+    if limiter != 0 and scheme != SCHEME_UPWIND:
+        span = phi_d - phi_u
+        if span == 0.0:
+            return phi_c
+        tc = (phi_c - phi_u) / span
+        if tc < 0.0 or tc > 1.0:
+            return phi_c
+        tf = (f - phi_u) / span
+        tf = wp.clamp(tf, tc, wp.min(1.0, tc / courant))
+        f = phi_u + tf * span
+    return f
 
 
 @wp.func
-def convect_value(scheme: int, courant: float, phi_uu: float, phi_u: float, phi_c: float, phi_d: float):
+def convect_value(scheme: int, limiter: int, courant: float, phi_uu: float, phi_u: float, phi_c: float, phi_d: float):
     """phi_C - C (f_e - f_w) on the local grid UU, U, C, D."""
-    f_e = face_value(scheme, courant, phi_u, phi_c, phi_d)
-    f_w = face_value(scheme, courant, phi_uu, phi_u, phi_c)
+    f_e = face_value(scheme, limiter, courant, phi_u, phi_c, phi_d)
+    f_w = face_value(scheme, limiter, courant, phi_uu, phi_u, phi_c)
     return phi_c - courant * (f_e - f_w)
 
 
@@ -240,27 +259,43 @@ def convect_mafl(
     courant = dist / ds
     xi = positions[i]
     count = neighbor_counts[i]
-    s_u, v_u = interpolate_at(
+    # Grid points outside the fluid (support below the threshold: beyond a free surface or inside a wall) have
+    # no data to fit: they take the value of the grid node next to them on the point's side (zero gradient).
+    s_c = float(0.0)
+    v_c = wp.vec3(0.0)
+    if use_scalar != 0:
+        s_c = scalar[i]
+    if use_vector != 0:
+        v_c = vector[i]
+    s_u, v_u, support = interpolate_at(
         c, xi + e * ds, i, positions, kinds, neighbors, count, scalar, vector, use_scalar, use_vector
     )
-    s_uu = float(0.0)
-    s_d = float(0.0)
-    v_uu = wp.vec3(0.0)
-    v_d = wp.vec3(0.0)
+    if support < c.support_threshold:
+        s_u = s_c
+        v_u = v_c
+    s_uu = s_u
+    s_d = s_c
+    v_uu = v_u
+    v_d = v_c
     if c.scheme != SCHEME_UPWIND:
-        s_uu, v_uu = interpolate_at(
+        s_uu, v_uu, support = interpolate_at(
             c, xi + e * (2.0 * ds), i, positions, kinds, neighbors, count, scalar, vector, use_scalar, use_vector
         )
-        s_d, v_d = interpolate_at(
+        if support < c.support_threshold:
+            s_uu = s_u
+            v_uu = v_u
+        s_d, v_d, support = interpolate_at(
             c, xi - e * ds, i, positions, kinds, neighbors, count, scalar, vector, use_scalar, use_vector
         )
+        if support < c.support_threshold:
+            s_d = s_c
+            v_d = v_c
     if use_scalar != 0:
-        scalar_out[i] = convect_value(c.scheme, courant, s_uu, s_u, scalar[i], s_d)
+        scalar_out[i] = convect_value(c.scheme, c.limiter, courant, s_uu, s_u, s_c, s_d)
     if use_vector != 0:
-        vi = vector[i]
         out = wp.vec3(0.0)
         for a in range(3):
-            out[a] = convect_value(c.scheme, courant, v_uu[a], v_u[a], vi[a], v_d[a])
+            out[a] = convect_value(c.scheme, c.limiter, courant, v_uu[a], v_u[a], v_c[a], v_d[a])
         vector_out[i] = out
 
 

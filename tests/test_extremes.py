@@ -197,6 +197,7 @@ BAD_PARAMS = {
     "specific_heat": (0.0, "specific_heat = 0.0: allowed range is (0, 1e+06]"),
     "heat_source": (float("inf"), "heat_source = inf: must be a finite number"),
     "mafl_scheme": ("central", "mafl_scheme = 'central': allowed values are upwind, quick, quickest"),
+    "mafl_limiter": (0, "mafl_limiter = 0: allowed values are True, False"),
     "mafl_grid_spacing": (3.0, "mafl_grid_spacing = 3.0: allowed range is [0.25, 2]"),
     "mafl_interpolation_radius": (1.0, "mafl_interpolation_radius = 1.0: allowed range is [1.5, 3]"),
     "relocation_fraction": (1.5, "relocation_fraction = 1.5: allowed range is [0, 1]"),

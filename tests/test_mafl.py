@@ -59,7 +59,8 @@ def test_one_step_is_exact_for_polynomial_fields_at_irregular_points(device, sch
         linear = 0.3 + 0.8 * u - 0.5 * v
         return linear if scheme == "upwind" else linear + 0.4 * u * u - 0.7 * u * v + 0.25 * v * v
 
-    p = MPSParams(particle_spacing=l0, mafl_scheme=scheme)
+    p = MPSParams(particle_spacing=l0, mafl_scheme=scheme, mafl_limiter=False)  # the bare scheme: a limiter clips
+    # the quadratic's extremum
     mafl = MAFLConvection(len(points), params=p, device=device)
     positions, neighbors, counts = static_neighbors(points, mafl.reach() + 0.5 * l0, 2, device, max_neighbors=128)
     phi = wp.array(field(points).astype(np.float32), dtype=float, device=device)
@@ -92,18 +93,22 @@ def test_plain_quick_with_euler_is_anti_diffusive(advection):
     assert r.peak > 1.0, r.peak
 
 
+@pytest.mark.parametrize("limiter", [False, True])
 @pytest.mark.parametrize("profile", ["pulse", "step"])
-def test_quickest_beats_upwind(advection, profile):
+def test_quickest_beats_upwind(advection, profile, limiter):
     # Issue 7: QUICK must beat upwind. QUICKEST (QUICK with Leonard's time-accurate terms) against first-order
     # upwind, same points, flow and steps. Measured L2 error 0.0100 vs 0.0725 (pulse), 0.108 vs 0.184 (step);
     # numerical diffusion 0.0000 vs 0.372 and 0.016 vs 0.370 |u| l0; step overshoot 6.3 % (QUICK is not monotone).
-    # Asserted: at most 0.6 of upwind's L2 error, |D| at most a tenth of upwind's, overshoot below 10 %.
-    q, u = advection("quickest", profile), advection("upwind", profile)
+    # With the ULTIMATE limiter (the solver's default): L2 0.0119 and 0.109, D 0.004 and 0.034, overshoot 0.2 %
+    # and 1.4 % (not 0: the limiter bounds the 1D update, the fitted grid values can still overshoot a little).
+    # Asserted: at most 0.6 of upwind's L2 error, |D| at most a tenth of upwind's, overshoot below 10 % (3 %
+    # limited).
+    q, u = advection("quickest", profile, limiter=limiter), advection("upwind", profile)
     assert q.l2_error <= 0.6 * u.l2_error, (q.l2_error, u.l2_error)
     assert abs(q.diffusion) <= 0.1 * u.diffusion, (q.diffusion, u.diffusion)
-    assert q.overshoot < 0.1, q.overshoot
+    assert q.overshoot < (0.03 if limiter else 0.1), q.overshoot
     if profile == "pulse":
-        assert q.peak > 0.85 > 0.55 > u.peak, (q.peak, u.peak)  # exact peak 1 (measured 0.904 and 0.519)
+        assert q.peak > 0.85 > 0.55 > u.peak, (q.peak, u.peak)  # exact peak 1 (measured 0.904 / 0.885 and 0.519)
 
 
 def test_velocity_is_convected_like_a_scalar(advection):

@@ -27,6 +27,19 @@ __all__ = ["RELOCATION_POLICIES", "MAFLConvection", "relocation_fraction", "chec
 
 RELOCATION_POLICIES = ("lagrangian", "eulerian", "ale")
 
+SUPPORT_THRESHOLD = 0.6
+"""A local-grid point whose fit weights sum to less than this fraction of a full lattice neighbourhood's lies
+outside the fluid (a plane free surface or wall gives about 1/2): it takes its neighbour node's value."""
+
+
+def full_support(dim: int, radius_ratio: float) -> float:
+    """sum_j (1 - (r_j / R)^2)^3 over a perfect lattice around one of its points, the point included."""
+    m = int(np.ceil(radius_ratio))
+    axes = [np.arange(-m, m + 1)] * dim
+    offsets = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim)
+    q2 = (offsets**2).sum(axis=1) / radius_ratio**2
+    return float(((1.0 - q2[q2 < 1.0]) ** 3).sum())
+
 
 def check_relocation(policy) -> None:
     """Refuse an unknown Scene.relocation before any kernel (None: no MAFL stage)."""
@@ -59,6 +72,9 @@ class MAFLConvection:
         c.grid_spacing = params.mafl_grid_spacing * l0
         c.fit_radius = params.mafl_interpolation_radius * l0
         c.scheme = MAFL_SCHEMES.index(params.mafl_scheme)
+        c.limiter = int(params.mafl_limiter)
+        c.full_support = full_support(params.dim, params.mafl_interpolation_radius)
+        c.support_threshold = SUPPORT_THRESHOLD
         self.constants = c
         n = particle_count
         self.displacement = wp.zeros(n, dtype=wp.vec3, device=self.device)

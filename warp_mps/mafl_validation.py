@@ -24,6 +24,7 @@ __all__ = ["AdvectionResult", "run_oblique_advection", "initial_profile"]
 @dataclass
 class AdvectionResult:
     scheme: str
+    limiter: bool
     profile: str
     """"pulse" (Gaussian) or "step" (a plane front normal to the flow)."""
     courant: float
@@ -62,6 +63,7 @@ def run_oblique_advection(
     particle_spacing: float = 0.01,
     pulse_width: float = 0.03,
     vector: bool = False,
+    limiter: bool = False,
 ) -> AdvectionResult:
     """Convect `profile` over `distance` [m] at angle_degrees to the lattice's x axis, fixed points.
 
@@ -71,10 +73,11 @@ def run_oblique_advection(
     pulse, D = (var_s - var_s exact) / (2 t) from the second moment along the flow s; step, the front spread
     sigma = sqrt(pi) int phi (1 - phi) ds of an erfc front (phi = erfc(s / (sqrt 2 sigma)) / 2), D = sigma^2 / (2 t),
     over a band of the window across the flow. `vector`: the field goes through the velocity path of the
-    kernel (component 0 of a vec3, the other two constant), which must give the same numbers.
+    kernel (component 0 of a vec3, the other two constant), which must give the same numbers. `limiter`: the
+    ULTIMATE limiter on the faces (params.mafl_limiter); off by default here, to measure the bare schemes.
     """
     l0 = particle_spacing
-    p = MPSParams(dim=2, particle_spacing=l0, mafl_scheme=scheme)
+    p = MPSParams(dim=2, particle_spacing=l0, mafl_scheme=scheme, mafl_limiter=limiter)
     nx, ny = 80, 60
     gx, gy = np.meshgrid((np.arange(nx) + 0.5) * l0, (np.arange(ny) + 0.5) * l0, indexing="ij")
     points = np.zeros((gx.size, 3))
@@ -129,6 +132,7 @@ def run_oblique_advection(
     overshoot = float(max(phi[window].max() - 1.0, -phi[window].min(), 0.0))
     return AdvectionResult(
         scheme,
+        limiter,
         profile,
         courant,
         steps,

@@ -121,6 +121,8 @@ class MPSParams:
     """1D scheme on the MAFL local grid (kernels.mafl): "upwind" (first order), "quickest" (QUICK faces with
     Leonard's time-accurate terms, third order) or "quick" (QUICK's steady faces with one explicit Euler step:
     anti-diffusive, -C/2 |u| l0, so unstable for pure convection; kept to show it, docs/mafl.md)."""
+    mafl_limiter: bool = True
+    """Leonard's ULTIMATE limiter on the QUICK / QUICKEST faces: no new extrema (monotone convection of steps)."""
     mafl_grid_spacing: float = 1.0
     """Spacing of the MAFL local grid / l0 (the grid widens to the relocation distance where that is larger,
     so the Courant number on it stays <= 1)."""
@@ -164,7 +166,13 @@ class MPSParams:
         _check_range("mafl_grid_spacing", self.mafl_grid_spacing, 0.25, 2.0)
         _check_range("mafl_interpolation_radius", self.mafl_interpolation_radius, 1.5, 3.0)
         _check_range("relocation_fraction", self.relocation_fraction, 0.0, 1.0)
-        for name in ("cg_fail_on_cap", "minimum_pressure_gradient", "clamp_negative_pressure", "collision"):
+        for name in (
+            "cg_fail_on_cap",
+            "minimum_pressure_gradient",
+            "clamp_negative_pressure",
+            "collision",
+            "mafl_limiter",
+        ):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")
         for name in ("cg_max_iterations", "cg_check_every"):

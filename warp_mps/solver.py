@@ -122,6 +122,13 @@ class MPSSolver:
                 conditions=scene.thermal_conditions,
                 device=d,
             )
+        self.mafl = None
+        if scene.relocation is not None:
+            from .mafl import MAFLConvection, relocation_fraction
+
+            self.mafl = MAFLConvection(n, params=params, device=d)
+            self._relocation_fraction = relocation_fraction(scene.relocation, params)
+            self._positions_previous = wp.zeros_like(self.positions)
         self._lower = wp.vec3(*scene.domain_lower)
         self._upper = wp.vec3(*scene.domain_upper)
         log.info(
@@ -139,9 +146,23 @@ class MPSSolver:
     @staticmethod
     def _validate_issue7(scene: Scene, params: MPSParams) -> None:
         """Temperature input and the explicit conduction limit, refused before any kernel (DESIGN.md, Errors)."""
+        from .mafl import check_relocation
+        from .params import ParameterError
+
+        check_relocation(scene.relocation)
+        if scene.relocation is not None:
+            # The MAFL fit reaches 2 ds + R from a point at r_L (kernels.mafl); the list, built at r^n, holds
+            # every pair within the search radius less the 2 C l0 two points may close in by in one step.
+            reach = 2.0 * params.mafl_grid_spacing + params.mafl_interpolation_radius
+            room = params.search_radius_ratio - 2.0 * params.courant
+            if reach > room:
+                raise ParameterError(
+                    f"mafl_interpolation_radius = {params.mafl_interpolation_radius!r}: 2 mafl_grid_spacing + "
+                    f"mafl_interpolation_radius = {reach:g} l0 must be <= {room:g} l0, the neighbour list's reach "
+                    "(search radius less 2 courant; raise neighbor_skin)"
+                )
         if "temperature" not in scene.physics:
             return
-        from .params import ParameterError
         from .thermal import check_temperature, thermal_time_step_limit
 
         if scene.temperature is None:
@@ -263,6 +284,8 @@ class MPSSolver:
     def step(self, dt: float | None = None) -> StepStats:
         """Advance one step of the semi-implicit algorithm (Fig. 4); raise SimulationDiverged on failure."""
         dt = self.next_time_step() if dt is None else dt
+        if self.mafl is not None:
+            wp.copy(self._positions_previous, self.positions)  # r^n, the Eulerian relocation target
         if self.scene.wall_motion is not None:
             self._move_walls(self.time + dt)  # walls at t^{n+1}: the pressure solve sees where they will be
         self._build_neighbors()
@@ -276,6 +299,8 @@ class MPSSolver:
         self._assemble_pressure(dt)  # eq. 10 with the Laplacian model
         iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
         self._correct(dt)  # pressure gradient (eq. 6) -> u, r at n+1
+        if self.mafl is not None:
+            self._relocate_and_convect()  # MPS-MAFL: relocation, MAFL convection of u (and T) (paper section 3)
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
@@ -432,6 +457,33 @@ class MPSSolver:
                 dt,
             ],
             outputs=[self.positions, self.velocities],
+            device=self.device,
+        )
+
+    def _relocate_and_convect(self) -> None:
+        """Relocate the fluid points after the Lagrangian step (Scene.relocation) and convect every carried field
+        for that relocation with MAFL (warp_mps.mafl): velocity, and temperature where the scene has it."""
+        theta = self._relocation_fraction
+        wp.launch(
+            K.compute_relocation,
+            dim=self.particle_count,
+            inputs=[self.kinds, self.positions, self._positions_previous, theta],
+            outputs=[self.mafl.displacement],
+            device=self.device,
+        )
+        self.mafl.convect(
+            self.positions,
+            self.kinds,
+            self.neighbors,
+            self.neighbor_counts,
+            vector=self.velocities,
+            scalar=self.thermal.temperature if self.thermal is not None else None,
+        )
+        wp.launch(
+            K.relocate_points,
+            dim=self.particle_count,
+            inputs=[self.kinds, self._positions_previous, self.mafl.displacement, theta],
+            outputs=[self.positions],
             device=self.device,
         )
 
