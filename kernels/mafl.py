@@ -15,14 +15,17 @@ C = |d_i| / ds is at most 1:
 
 Values at g_{-1}, g_1, g_2 come from a moving-least-squares fit (quadratic; linear, then constant where the
 neighbours cannot support it) centred at the grid point over the fluid neighbours of i within fit_radius;
-g_0 is the point's own value. Then the 1D flux-form update phi_C <- phi_C - C (f_e - f_w), faces e = C|D
+g_0 is the point's own value. A grid point whose fit weights sum to less than support_threshold of a full
+lattice neighbourhood's lies outside the fluid (beyond a free surface, inside a wall) and takes the value of
+the node next to it on the point's side. Then the 1D flux-form update phi_C <- phi_C - C (f_e - f_w), faces e = C|D
 and w = U|C:
 
     upwind:   f_e = phi_C, f_w = phi_U
     QUICK:    f = 6/8 phi_c + 3/8 phi_d - 1/8 phi_u  (Leonard 1979; c the upstream node of the face)
     QUICKEST: f = (phi_d + phi_c)/2 - C/2 (phi_d - phi_c) - (1 - C^2)/6 (phi_d - 2 phi_c + phi_u)  (Leonard 1979)
 
-A point with d_i = 0 keeps its value exactly (Lagrangian points are not touched).
+Optionally Leonard's ULTIMATE limiter (1991) bounds every face value (face_value). A point with d_i = 0 keeps
+its value exactly (Lagrangian points are not touched).
 """
 
 import warp as wp
