@@ -30,7 +30,15 @@ from .pressure import (
     initial_pressure_guess,
     multiply_pressure_matrix,
 )
-from .thermal import THERMAL_ADIABATIC, THERMAL_FIXED, THERMAL_FREE, ThermalConstants, conduct_heat
+from .thermal import (
+    THERMAL_ADIABATIC,
+    THERMAL_FIXED,
+    THERMAL_FREE,
+    ThermalConstants,
+    conduct_heat,
+    conduct_heat_least_squares,
+    update_mirror_temperature,
+)
 from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
@@ -58,6 +66,7 @@ __all__ = [
     "compute_relocation",
     "convect_mafl",
     "conduct_heat",
+    "conduct_heat_least_squares",
     "count_dirichlet_rows",
     "detect_free_surface",
     "divergence_pair",
@@ -74,6 +83,7 @@ __all__ = [
     "residual",
     "start_iteration",
     "update_direction",
+    "update_mirror_temperature",
     "update_running",
     "update_solution",
     "weight",

@@ -89,9 +89,9 @@ def fit_basis(d: wp.vec3, dim: int):
 
 
 @wp.func
-def solve_first_column(m: mat10, size: int):
-    """z = M^-1 e_0 for the leading size x size block of SPD M (Cholesky); z[0] = 0 when M is not SPD
-    to working precision there (a pivot below 1e-5 of M_00), telling the caller to drop to a smaller basis."""
+def solve_spd(m: mat10, rhs: vec10, size: int):
+    """(z, ok): z = M^-1 rhs for the leading size x size block of SPD M (Cholesky); ok = 0 when M is not SPD to
+    working precision there (a pivot below 1e-5 of M_00), telling the caller to drop to a smaller basis."""
     l = mat10()
     z = vec10()
     ok = int(1)
@@ -109,13 +109,11 @@ def solve_first_column(m: mat10, size: int):
             else:
                 l[a, b] = s / l[b, b]
     if ok == 0:
-        return z
-    # forward: L y = e_0; back: L^T z = y
+        return z, ok
+    # forward: L y = rhs; back: L^T z = y
     y = vec10()
     for a in range(size):
-        s = float(0.0)
-        if a == 0:
-            s = 1.0
+        s = rhs[a]
         for k in range(a):
             s -= l[a, k] * y[k]
         y[a] = s / l[a, a]
@@ -125,6 +123,17 @@ def solve_first_column(m: mat10, size: int):
         for k in range(a + 1, size):
             s -= l[k, a] * z[k]
         z[a] = s / l[a, a]
+    return z, ok
+
+
+@wp.func
+def solve_first_column(m: mat10, size: int):
+    """z = M^-1 e_0 (solve_spd); z = 0 (so z[0] = 0) where M is not SPD to working precision."""
+    e0 = vec10()
+    e0[0] = 1.0
+    z, ok = solve_spd(m, e0, size)
+    if ok == 0:
+        return vec10()
     return z
 
 

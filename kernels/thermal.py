@@ -9,6 +9,7 @@ of the same radius, eq. 9).
 import warp as wp
 
 from .constants import FLUID
+from .mafl import fit_basis, fit_weight, mat10, solve_spd, vec10
 from .weight import weight
 
 wp.set_module_options({"enable_backward": False})
@@ -28,6 +29,7 @@ class ThermalConstants:
     radius: float  # r_e [m] of eq. 8
     laplacian_scale: float  # 2 d / (lambda n0) of eq. 8 [1/m^2]
     diffusivity: float  # alpha = k / (rho C_p) [m^2/s]
+    dim: int  # d
     source_rate: float  # S / (rho C_p) [K/s]
 
 
@@ -74,3 +76,94 @@ def conduct_heat(
     t_new = ti + y
     compensation_out[i] = (t_new - ti) - y
     temperature_out[i] = t_new
+
+
+@wp.kernel
+def conduct_heat_least_squares(
+    c: ThermalConstants,
+    positions: wp.array[wp.vec3],
+    spacing: wp.array[float],
+    kinds: wp.array[wp.int8],
+    conditions: wp.array[wp.int8],
+    temperature: wp.array[float],
+    compensation: wp.array[float],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    fit_ratio: float,
+    dt: float,
+    temperature_out: wp.array[float],
+    compensation_out: wp.array[float],
+):
+    """Eq. 3 explicit with a least-squares Laplacian, for points of varying spacing (local refinement).
+
+    Eq. 8's normalisation (n0, lambda of one lattice) and its symmetric-neighbourhood cancellations do not hold
+    where the spacing varies: sum_j w_ij r_ij != 0 leaves a spurious O(h'/h) grad T term. Here lap T_i is
+    2 (c_xx + c_yy [+ c_zz]) of the weighted quadratic fit of T_j - T_i over the neighbours within
+    fit_ratio h_i (h_i = spacing[i], weight (1 - (r/R)^2)^3, kernels.mafl), exact for quadratic fields on any
+    point set the fit supports. Walls as in conduct_heat (fixed: stored T; adiabatic: left out). Where the fit
+    is singular the point gets the source only that step (not expected inside a point cloud).
+    """
+    i = wp.tid()
+    ti = temperature[i]
+    if kinds[i] != FLUID:
+        temperature_out[i] = ti
+        compensation_out[i] = 0.0
+        return
+    xi = positions[i]
+    h = spacing[i]
+    inv = 1.0 / h
+    radius = fit_ratio * h
+    m = mat10()
+    for k in range(neighbor_counts[i] + 1):
+        j = i
+        if k < neighbor_counts[i]:
+            j = neighbors[i, k]
+        if conditions[j] != THERMAL_ADIABATIC:
+            d = (positions[j] - xi) * inv
+            w = fit_weight(wp.length(d), radius * inv)
+            if w > 0.0:
+                p = fit_basis(d, c.dim)
+                m += wp.outer(p, p) * w
+    rhs = vec10()
+    size = 6
+    if c.dim == 2:
+        rhs[3] = 2.0
+        rhs[5] = 2.0
+    else:
+        size = 10
+        rhs[4] = 2.0
+        rhs[5] = 2.0
+        rhs[6] = 2.0
+    z, ok = solve_spd(m, rhs, size)
+    lap = float(0.0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[i, k]
+        if conditions[j] != THERMAL_ADIABATIC:
+            d = (positions[j] - xi) * inv
+            w = fit_weight(wp.length(d), radius * inv)
+            if w > 0.0:
+                lap += wp.dot(fit_basis(d, c.dim), z) * w * (temperature[j] - ti)
+    lap = lap * inv * inv
+    y = dt * (c.diffusivity * lap + c.source_rate) - compensation[i]
+    if ok == 0:
+        y = dt * c.source_rate - compensation[i]
+    t_new = ti + y
+    compensation_out[i] = (t_new - ti) - y
+    temperature_out[i] = t_new
+
+
+@wp.kernel
+def update_mirror_temperature(
+    ghosts: wp.array[wp.int32],
+    sources: wp.array[wp.int32],
+    odd: wp.array[wp.int8],
+    wall_temperature: wp.array[float],
+    temperature: wp.array[float],
+):
+    """Ghost (mirror) wall particles: T_g = T_s (even: adiabatic, zero normal gradient at the mirror plane) or
+    T_g = 2 T_w - T_s (odd: Dirichlet T_w on the mirror plane, the image method), s the mirrored fluid point."""
+    k = wp.tid()
+    t = temperature[sources[k]]
+    if odd[k] != 0:
+        t = 2.0 * wall_temperature[k] - t
+    temperature[ghosts[k]] = t

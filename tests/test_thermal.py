@@ -136,3 +136,75 @@ def test_isothermal_scene_has_no_temperature(device, tmp_path):
         w.write_frame(solver.snapshot(), time=solver.time, step=solver.step_index)
     frame = read_frame(tmp_path / "t.h5", 0)
     np.testing.assert_array_equal(frame["temperature"], solver.thermal.numpy())
+
+
+def test_least_squares_laplacian_is_exact_for_quadratics_at_irregular_points(device):
+    # Local refinement needs a Laplacian that holds where the spacing varies (eq. 8's lattice constants do
+    # not): kernels.conduct_heat_least_squares takes 2 (c_xx + c_yy) of a weighted quadratic fit, exact for
+    # quadratic fields on any point set. Jittered points whose spacing doubles across the cloud; T = 1 +
+    # a x + b y + c x^2 + e xy + f y^2, lap = 2 (c + f). One step: (T' - T) / (alpha dt) = lap. Float32: T and
+    # its increment are O(1) (no offset), the fit sums O(100) terms: 1e-3 relative.
+    from warp_mps import lattice_constants
+    from warp_mps.thermal import ThermalField
+    from warp_mps.thermal_validation import static_neighbors
+
+    rng = np.random.default_rng(3)
+    rows = []
+    y, h = 0.0, 0.5e-3
+    while y < 0.03:
+        x = np.arange(-0.015, 0.015, h)
+        rows.append(np.stack([x, np.full_like(x, y), np.full(len(x), h)], axis=1))
+        y += h
+        h *= 1.05
+    cloud = np.concatenate(rows)
+    spacing = cloud[:, 2]
+    points = np.zeros((len(cloud), 3))
+    points[:, :2] = cloud[:, :2] + rng.uniform(-0.15, 0.15, (len(cloud), 2)) * spacing[:, None]
+    u, v = points[:, 0] / 0.01, points[:, 1] / 0.01
+    temperature = 1.0 + 0.3 * u - 0.2 * v + 0.5 * u * u - 0.4 * u * v + 0.8 * v * v
+    lap = 2.0 * (0.5 + 0.8) / 0.01**2
+    p = MPSParams(particle_spacing=0.5e-3)
+    field = ThermalField(
+        temperature.astype(np.float32),
+        np.zeros(len(points), np.int8),
+        params=p,
+        lattice=lattice_constants(p),
+        device=device,
+        spacing=spacing,
+    )
+    radius = 2.1 * spacing.max()
+    positions, neighbors, counts = static_neighbors(
+        points, radius, 2, device, max_neighbors=int(4 * (radius / 0.5e-3) ** 2)
+    )
+    alpha = thermal_diffusivity(p)
+    dt = 1e-3 / (alpha * lap)  # an increment of 1e-3
+    field.conduct(positions, neighbors, counts, dt)
+    measured = (field.numpy().astype(np.float64) - temperature.astype(np.float32)) / (alpha * dt)
+    # interior: the fit circle (2.1 h) inside the cloud
+    inside = (
+        (np.abs(points[:, 0]) < 0.015 - 2.2 * spacing)
+        & (points[:, 1] > 2.2 * spacing)
+        & (points[:, 1] < 0.03 - 2.2 * spacing)
+    )
+    assert inside.sum() > 200
+    np.testing.assert_allclose(measured[inside], lap, rtol=1e-3)
+
+
+def test_refinement_near_the_heated_wall_beats_uniform_spacing(device):
+    # Issue 7 item 5: 24 computing points over 6 L (half-space, exact erf), row spacing growing by a constant
+    # ratio away from the heated wall against uniform rows, same count, least-squares Laplacian in both; error
+    # weighted by the row spacings (warp_mps.thermal_validation.run_refined_half_space). With wall rows held at
+    # T_w (the wall-particle model) the error is the O(h_wall) offset of the Dirichlet layer (first test of this
+    # module), so refining the wall rows pays: measured 3.11e-2 uniform, 8.03e-3 at ratio 1.1 (h_wall 2.5 ->
+    # 0.68 mm), below the 1.59e-2 of 48 uniform rows. With image walls (exact Dirichlet on the plane) the error
+    # is spread over the profile and a mild ratio is best: 2.77e-4 uniform, 1.36e-4 at 1.02 (and 1.47e-3 at 1.1:
+    # the far rows grow too coarse; docs/mafl.md). Asserted: 0.5 and 0.75 of the uniform errors.
+    from warp_mps.thermal_validation import run_refined_half_space
+
+    uniform = run_refined_half_space(device=device)
+    refined = run_refined_half_space(stretch=1.1, device=device)
+    assert refined.l2_error <= 0.5 * uniform.l2_error, (refined.l2_error, uniform.l2_error)
+    uniform_image = run_refined_half_space(wall="image", device=device)
+    refined_image = run_refined_half_space(wall="image", stretch=1.02, device=device)
+    assert refined_image.l2_error <= 0.75 * uniform_image.l2_error, (refined_image.l2_error, uniform_image.l2_error)
+    assert uniform_image.l2_error < 0.05 * uniform.l2_error  # the image wall removes the O(h) wall offset

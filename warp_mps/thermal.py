@@ -81,6 +81,11 @@ class ThermalField:
 
     Args:
         temperature: (N,) initial temperature [K]; walls keep theirs where they are "fixed".
+        spacing: None: eq. 8 (one lattice spacing, params.particle_spacing); (N,) local spacings h_i [m]: the
+            least-squares Laplacian of kernels.conduct_heat_least_squares over fit_ratio h_i, for refined points.
+        mirrors: None, or (ghosts, sources, odd) index arrays: before each step ghost wall particle ghosts[k]
+            takes T[sources[k]] (even) or 2 T_w - T[sources[k]] (odd, T_w its initial temperature) (ghost walls
+            mirroring the fluid across a plane; the refinement case of warp_mps.thermal_validation).
         kinds: (N,) particle kinds (0 fluid, 1 wall, 2 dummy).
         params: k, C_p, S, rho and the Laplacian radius (radius_laplacian).
         lattice: n0 and lambda of radius_laplacian (warp_mps.params.lattice_constants).
@@ -97,6 +102,9 @@ class ThermalField:
         lattice: LatticeConstants,
         conditions=None,
         device=None,
+        spacing=None,
+        fit_ratio: float = 2.1,
+        mirrors=None,
     ):
         t, cond = check_temperature(temperature, conditions, kinds)
         self.device = wp.get_device(device)
@@ -112,28 +120,79 @@ class ThermalField:
         c.laplacian_scale = 2.0 * params.dim / (lattice.lambda_laplacian * lattice.n0_laplacian)
         c.diffusivity = thermal_diffusivity(params)
         c.source_rate = params.heat_source / (params.density * params.specific_heat)
+        c.dim = params.dim
         self.constants = c
         self.time_step_limit = thermal_time_step_limit(params, lattice)
+        self.spacing = None
+        self.fit_ratio = float(fit_ratio)
+        if spacing is not None:
+            h = np.asarray(spacing, dtype=np.float32)
+            if h.shape != t.shape or not np.all(np.isfinite(h) & (h > 0)):
+                raise ParameterError(f"spacing: shape {h.shape}, expected {t.shape} positive values [m]")
+            self.spacing = wp.array(h, dtype=float, device=self.device)
+            # explicit limit of the fitted Laplacian, measured stable at 0.2 h_min^2 / alpha (refinement case)
+            alpha = c.diffusivity
+            self.time_step_limit = DIFFUSION_COURANT * float(h[cond == 0].min()) ** 2 / alpha if alpha > 0 else np.inf
+        self._mirrors = None
+        if mirrors is not None:
+            ghosts, sources, odd = (np.asarray(a) for a in mirrors)
+            self._mirrors = (
+                wp.array(ghosts.astype(np.int32), dtype=wp.int32, device=self.device),
+                wp.array(sources.astype(np.int32), dtype=wp.int32, device=self.device),
+                wp.array(odd.astype(np.int8), dtype=wp.int8, device=self.device),
+                wp.array(t[ghosts.astype(np.int64)], dtype=float, device=self.device),
+            )
 
     def conduct(self, positions: wp.array, neighbors: wp.array, neighbor_counts: wp.array, dt: float) -> None:
-        """One explicit step of eq. 3 at `positions`; `neighbors` must hold every pair within r_e."""
-        wp.launch(
-            K.conduct_heat,
-            dim=len(self.temperature),
-            inputs=[
-                self.constants,
-                positions,
-                self.kinds,
-                self.conditions,
-                self.temperature,
-                self._compensation,
-                neighbors,
-                neighbor_counts,
-                dt,
-            ],
-            outputs=[self._next, self._compensation_next],
-            device=self.device,
-        )
+        """One explicit step of eq. 3 at `positions`; `neighbors` must hold every pair within r_e (or the fit
+        radius fit_ratio h_i of the least-squares Laplacian)."""
+        if self._mirrors is not None:
+            ghosts, sources, odd, wall = self._mirrors
+            wp.launch(
+                K.update_mirror_temperature,
+                dim=len(ghosts),
+                inputs=[ghosts, sources, odd, wall],
+                outputs=[self.temperature],
+                device=self.device,
+            )
+        if self.spacing is not None:
+            wp.launch(
+                K.conduct_heat_least_squares,
+                dim=len(self.temperature),
+                inputs=[
+                    self.constants,
+                    positions,
+                    self.spacing,
+                    self.kinds,
+                    self.conditions,
+                    self.temperature,
+                    self._compensation,
+                    neighbors,
+                    neighbor_counts,
+                    self.fit_ratio,
+                    dt,
+                ],
+                outputs=[self._next, self._compensation_next],
+                device=self.device,
+            )
+        else:
+            wp.launch(
+                K.conduct_heat,
+                dim=len(self.temperature),
+                inputs=[
+                    self.constants,
+                    positions,
+                    self.kinds,
+                    self.conditions,
+                    self.temperature,
+                    self._compensation,
+                    neighbors,
+                    neighbor_counts,
+                    dt,
+                ],
+                outputs=[self._next, self._compensation_next],
+                device=self.device,
+            )
         self.temperature, self._next = self._next, self.temperature
         self._compensation, self._compensation_next = self._compensation_next, self._compensation
 

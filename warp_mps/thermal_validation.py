@@ -212,3 +212,129 @@ def observed_orders(results: list[ConductionResult]) -> list[float]:
 def np_erf(x: np.ndarray) -> np.ndarray:
     """erf of an array (math.erf per element: scipy is not needed for this)."""
     return np.vectorize(math.erf)(np.asarray(x, dtype=np.float64))
+
+
+@dataclass
+class RefinementResult:
+    stretch: float
+    """Ratio of successive row spacings (1: uniform)."""
+    laplacian: str
+    """"mps" (eq. 8) or "least_squares" (kernels.conduct_heat_least_squares)."""
+    wall: str
+    """"fixed" (wall rows at T_w) or "image" (wall rows 2 T_w - T of the mirrored fluid row)."""
+    rows: int
+    first_spacing: float
+    """Spacing of the row at the wall [m]."""
+    l2_error: float
+    """sqrt(int (T - T_exact)^2 dy / depth) / dT, rows weighted by their spacing [-]."""
+    max_error: float
+    steps: int
+    y: np.ndarray
+    temperature: np.ndarray
+    exact: np.ndarray
+
+
+def run_refined_half_space(
+    *,
+    rows: int = 24,
+    stretch: float = 1.0,
+    laplacian: str = "least_squares",
+    wall: str = "fixed",
+    device=None,
+    params: MPSParams | None = None,
+    diffusion_length: float = 0.01,
+    depth_ratio: float = 6.0,
+    wall_temperature: float = 373.15,
+    initial_temperature: float = 293.15,
+    fit_ratio: float = 2.1,
+    time_step_ratio: float = 0.2,
+) -> RefinementResult:
+    """Half-space conduction with `rows` computing points over a depth of depth_ratio L, spacing growing by
+    `stretch` per row away from the heated wall (local refinement, issue 7 item 5), same point count whatever
+    the stretch. Exact: T_w + (T_0 - T_w) erf(y / (2 L)) at sqrt(alpha t) = L = diffusion_length.
+
+    The 1D field is computed on one column of fluid points; ghost columns at multiples of the uniform spacing
+    hx = depth / rows mirror it (even: T of the same row, no x-gradient), ghost rows above the top mirror the
+    top rows (even: adiabatic), wall rows below y = 0 mirror the fluid rows and hold T_w ("fixed", like wall
+    particles) or 2 T_w - T (the image of the fluid row, "image": Dirichlet on the plane y = 0). The error is
+    weighted by the row spacings (a quadrature of the profile), so crowding points near the wall earns nothing
+    by itself. dt = time_step_ratio h_min^2 / alpha.
+    """
+    base = params or MPSParams()
+    depth = depth_ratio * diffusion_length
+    if stretch == 1.0:
+        h = np.full(rows, depth / rows)
+    else:
+        h0 = depth * (stretch - 1.0) / (stretch**rows - 1.0)
+        h = h0 * stretch ** np.arange(rows)
+    y = np.cumsum(h) - 0.5 * h
+    hx = depth / rows
+    p = base.replace(dim=2, particle_spacing=hx, heat_source=0.0)
+    lat = lattice_constants(p)
+    if laplacian == "mps" and stretch != 1.0:
+        raise ValueError("eq. 8 needs one lattice spacing: use laplacian='least_squares' for stretched rows")
+    re_max = fit_ratio * h.max() if laplacian == "least_squares" else p.radius_laplacian * hx
+    # rows: the fluid rows, wall rows (mirrored below 0) and top ghost rows (mirrored above depth) within reach
+    wall_rows = [k for k in range(rows) if y[k] < re_max + h[k]]
+    top_rows = [k for k in range(rows) if depth - y[k] < re_max + h[k]]
+    row_y = np.concatenate([y, -y[wall_rows], 2.0 * depth - y[top_rows]])
+    row_src = np.concatenate([np.arange(rows), np.array(wall_rows), np.array(top_rows)]).astype(int)
+    row_kind = np.concatenate([np.zeros(rows), np.ones(len(wall_rows)), 2 * np.ones(len(top_rows))]).astype(int)
+    # each row is a line of points at its own spacing h_k (x = m h_k): an isotropically refined point set; the
+    # point at x = 0 of a fluid row is the computing point, the others mirror it (a y-only field)
+    xs, rs = [], []
+    for r, k in enumerate(row_src):
+        m = int(math.ceil(re_max / h[k])) + 1
+        xs.append(np.arange(-m, m + 1) * h[k])
+        rs.append(np.full(2 * m + 1, r))
+    gx, gr = np.concatenate(xs), np.concatenate(rs)
+    fluid = (gx == 0.0) & (row_kind[gr] == 0)
+    order = np.concatenate([np.flatnonzero(fluid), np.flatnonzero(~fluid)])  # fluid first, in row order
+    gx, gr, fluid = gx[order], gr[order], fluid[order]
+    points = np.zeros((len(gx), 3))
+    points[:, 0], points[:, 1] = gx, row_y[gr]
+    kinds = np.where(fluid, 0, 1).astype(np.int8)
+    fluid_index = {int(r): i for i, r in enumerate(gr[fluid])}  # fluid row k -> point index
+    ghosts = np.flatnonzero(~fluid)
+    sources = np.array([fluid_index[int(row_src[gr[g]])] for g in ghosts])
+    is_wall = row_kind[gr[ghosts]] == 1
+    t0 = np.where(fluid, initial_temperature, 0.0)
+    t0[ghosts] = np.where(is_wall, wall_temperature, initial_temperature)
+    if wall == "image":
+        mirrors = (ghosts, sources, is_wall.astype(np.int8))
+    else:  # fixed wall rows keep T_w: only the x and top ghosts follow the fluid
+        mirrors = (ghosts[~is_wall], sources[~is_wall], np.zeros((~is_wall).sum(), np.int8))
+    field = ThermalField(
+        t0.astype(np.float32),
+        kinds,
+        params=p,
+        lattice=lat,
+        device=device,
+        spacing=h[row_src[gr]] if laplacian == "least_squares" else None,
+        fit_ratio=fit_ratio,
+        mirrors=mirrors,
+    )
+    slots = int(4.0 * (re_max / h.min()) ** 2) + 64
+    positions, neighbors, counts = static_neighbors(points, re_max * 1.0001, 2, device, max_neighbors=slots)
+    alpha = thermal_diffusivity(p)
+    end_time = diffusion_length**2 / alpha
+    steps = int(math.ceil(end_time / (time_step_ratio * h.min() ** 2 / alpha)))
+    dt = end_time / steps
+    for _ in range(steps):
+        field.conduct(positions, neighbors, counts, dt)
+    t = field.numpy()[:rows]
+    exact = wall_temperature + (initial_temperature - wall_temperature) * np_erf(y / (2.0 * diffusion_length))
+    err = (t - exact) / abs(initial_temperature - wall_temperature)
+    return RefinementResult(
+        stretch,
+        laplacian,
+        wall,
+        rows,
+        float(h[0]),
+        float(np.sqrt(np.sum(h * err**2) / depth)),
+        float(np.abs(err).max()),
+        steps,
+        y,
+        t,
+        exact,
+    )
