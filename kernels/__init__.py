@@ -10,7 +10,8 @@ from .correction import apply_pressure_gradient
 from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
 from .dirichlet import count_dirichlet_rows, pin_pressure_reference
-from .explicit import apply_viscosity_and_gravity
+from .explicit import apply_viscosity_and_gravity, apply_viscosity_and_gravity_linear_wall
+from .inflow import INACTIVE, advance_inflow, remove_outflow
 from .mafl import MAFLConstants, compute_relocation, convect_mafl, relocate_points
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
@@ -46,6 +47,7 @@ __all__ = [
     "DUMMY",
     "FLUID",
     "WALL",
+    "INACTIVE",
     "MAFLConstants",
     "MPSConstants",
     "THERMAL_ADIABATIC",
@@ -53,10 +55,12 @@ __all__ = [
     "THERMAL_FREE",
     "ThermalConstants",
     "WavemakerConstants",
+    "advance_inflow",
     "apply_wall_motion",
     "apply_collisions",
     "apply_pressure_gradient",
     "apply_viscosity_and_gravity",
+    "apply_viscosity_and_gravity_linear_wall",
     "assemble_pressure_system",
     "build_neighbor_list",
     "clamp_negative_pressure",
@@ -80,6 +84,7 @@ __all__ = [
     "pin_pressure_reference",
     "reduce_step_health",
     "relocate_points",
+    "remove_outflow",
     "residual",
     "start_iteration",
     "update_direction",

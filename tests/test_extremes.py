@@ -200,6 +200,7 @@ BAD_PARAMS = {
     "mafl_limiter": (0, "mafl_limiter = 0: allowed values are True, False"),
     "mafl_grid_spacing": (3.0, "mafl_grid_spacing = 3.0: allowed range is [0.25, 2]"),
     "mafl_interpolation_radius": (1.0, "mafl_interpolation_radius = 1.0: allowed range is [1.5, 3]"),
+    "no_slip_wall": ("free", "no_slip_wall = 'free': allowed values are mirror, linear"),
     "relocation_fraction": (1.5, "relocation_fraction = 1.5: allowed range is [0, 1]"),
 }
 

@@ -122,7 +122,7 @@ class H5PartWriter:
             g.create_dataset(f"velocity_{axis}", data=np.ascontiguousarray(v[:, axis], dtype=np.float32))
         g.create_dataset("pressure", data=snapshot["pressure"].astype(np.float32))
         g.create_dataset("number_density", data=snapshot["number_density"].astype(np.float32))
-        g.create_dataset("kind", data=self._kinds)
+        g.create_dataset("kind", data=np.asarray(snapshot.get("kinds", self._kinds)).astype(np.int8))
         g.create_dataset("id", data=snapshot.get("ids", self._ids).astype(np.int64))
         g.create_dataset("free_surface", data=snapshot["free_surface"].astype(np.uint8))
         if "temperature" in snapshot:

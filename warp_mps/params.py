@@ -128,6 +128,9 @@ class MPSParams:
     so the Courant number on it stays <= 1)."""
     mafl_interpolation_radius: float = 2.1
     """Radius / l0 of the moving-least-squares fit that gives the values at the local grid points."""
+    no_slip_wall: str = "mirror"
+    """Wall or dummy velocity seen by the viscosity of a fluid neighbour: "mirror" (2 u_w - u_i, paper 2.5) or
+    "linear" (u_w - (d_j / d_i)(u_i - u_w), Morris et al. 1997; needs Scene.wall_depth, e.g. the channel)."""
     relocation_fraction: float = 1.0
     """theta of the "ale" relocation: points go back theta of their Lagrangian displacement (0: Lagrangian,
     1: Eulerian)."""
@@ -166,6 +169,8 @@ class MPSParams:
         _check_range("mafl_grid_spacing", self.mafl_grid_spacing, 0.25, 2.0)
         _check_range("mafl_interpolation_radius", self.mafl_interpolation_radius, 1.5, 3.0)
         _check_range("relocation_fraction", self.relocation_fraction, 0.0, 1.0)
+        if self.no_slip_wall not in ("mirror", "linear"):
+            raise ParameterError(f"no_slip_wall = {self.no_slip_wall!r}: allowed values are mirror, linear")
         for name in (
             "cg_fail_on_cap",
             "minimum_pressure_gradient",

@@ -52,6 +52,11 @@ class Scene:
     """MPS-MAFL relocation policy after each Lagrangian step (warp_mps.mafl.RELOCATION_POLICIES): None (pure
     MPS, no MAFL stage), "lagrangian" (zero relocation), "eulerian" (back to the previous positions) or
     "ale" (back by params.relocation_fraction of the Lagrangian displacement)."""
+    wall_depth: np.ndarray | None = None
+    """(N,) depth of each wall and dummy particle below the wall surface [m] (0 for fluid), for
+    params.no_slip_wall = "linear"; None: not known (that model is refused)."""
+    inflow: Any = None
+    """Inlet and outlet (warp_mps.inflow.InflowOutflow) of a scene whose physics holds 'inflow'; None: closed."""
 
     @property
     def particle_count(self) -> int:
@@ -351,10 +356,13 @@ def wave_breaking(params: MPSParams, options: WaveBreakingOptions) -> Scene:
     )
 
 
+from .inflow import ChannelOptions, channel  # noqa: E402  (issue 7: inflow/outflow; imports scenes lazily)
+
 SCENES = {
     "dam_break": (dam_break, DamBreakOptions),
     "still_water": (still_water, StillWaterOptions),
     "wave_breaking": (wave_breaking, WaveBreakingOptions),
+    "channel": (channel, ChannelOptions),
 }
 
 

@@ -62,13 +62,23 @@ class MPSSolver:
         self._last_max_speed = 0.0
         self.cg_unconverged_steps = 0
 
-        n = scene.particle_count
         d = self.device
+        positions, velocities, kinds = scene.positions, scene.velocities, scene.kinds
+        self._inflow = None
+        if scene.inflow is not None:  # issue 7: the scene's particles plus free slots, allocated once
+            from .inflow import extend_capacity
+
+            positions, velocities, kinds, park_origin, park_pitch = extend_capacity(scene, params)
+        n = len(kinds)
         self.particle_count = n
-        self.positions = wp.array(scene.positions, dtype=wp.vec3, device=d)
-        self.velocities = wp.array(scene.velocities, dtype=wp.vec3, device=d)
-        self.kinds = wp.array(scene.kinds, dtype=wp.int8, device=d)
+        self.positions = wp.array(positions, dtype=wp.vec3, device=d)
+        self.velocities = wp.array(velocities, dtype=wp.vec3, device=d)
+        self.kinds = wp.array(kinds, dtype=wp.int8, device=d)
         self.ids = np.arange(n, dtype=np.int64)
+        if scene.inflow is not None:
+            from .inflow import InflowOutflowStage
+
+            self._inflow = InflowOutflowStage(scene, particle_count=n, origin=park_origin, pitch=park_pitch, device=d)
         self.pressure = wp.zeros(n, dtype=float, device=d)
         self.number_density = wp.zeros(n, dtype=float, device=d)
         self.free_surface = wp.zeros(n, dtype=wp.uint8, device=d)
@@ -122,6 +132,11 @@ class MPSSolver:
                 conditions=scene.thermal_conditions,
                 device=d,
             )
+        self._wall_depth = None
+        if params.no_slip_wall == "linear":
+            depth = np.zeros(n, np.float32)
+            depth[: scene.particle_count] = scene.wall_depth
+            self._wall_depth = wp.array(depth, dtype=float, device=d)
         self.mafl = None
         if scene.relocation is not None:
             from .mafl import MAFLConvection, relocation_fraction
@@ -150,6 +165,13 @@ class MPSSolver:
         from .params import ParameterError
 
         check_relocation(scene.relocation)
+        if params.no_slip_wall == "linear":
+            depth = None if scene.wall_depth is None else np.asarray(scene.wall_depth)
+            if depth is None or depth.shape != (scene.particle_count,) or not np.all(np.isfinite(depth) & (depth >= 0)):
+                raise ParameterError(
+                    "no_slip_wall = 'linear': needs scene.wall_depth, (N,) finite depths >= 0 [m] (the channel scene "
+                    "has them)"
+                )
         if scene.relocation is not None:
             # The MAFL fit reaches 2 ds + R from a point at r_L (kernels.mafl); the list, built at r^n, holds
             # every pair within the search radius less the 2 C l0 two points may close in by in one step.
@@ -288,6 +310,8 @@ class MPSSolver:
             wp.copy(self._positions_previous, self.positions)  # r^n, the Eulerian relocation target
         if self.scene.wall_motion is not None:
             self._move_walls(self.time + dt)  # walls at t^{n+1}: the pressure solve sees where they will be
+        if self._inflow is not None:
+            self._inflow.advance(self.kinds, self.positions, self.velocities, dt)  # outflow removal, inflow buffer
         self._build_neighbors()
         if self.thermal is not None:
             self._conduct_heat(dt)  # eq. 3 at r^n: T^{n+1} carried by the particles
@@ -321,6 +345,24 @@ class MPSSolver:
         self.thermal.conduct(self.positions, self.neighbors, self.neighbor_counts, dt)
 
     def _apply_explicit_forces(self, dt: float) -> None:
+        if self._wall_depth is not None:
+            wp.launch(
+                K.apply_viscosity_and_gravity_linear_wall,
+                dim=self.particle_count,
+                inputs=[
+                    self.constants,
+                    self.positions,
+                    self.velocities,
+                    self.kinds,
+                    self._wall_depth,
+                    self.neighbors,
+                    self.neighbor_counts,
+                    dt,
+                ],
+                outputs=[self.positions_star, self.velocities_star],
+                device=self.device,
+            )
+            return
         wp.launch(
             K.apply_viscosity_and_gravity,
             dim=self.particle_count,
@@ -502,7 +544,11 @@ class MPSSolver:
         nonfinite, outside = (int(v) for v in self._counters.numpy())
         overflow = int(self._overflow.numpy()[0])
         fail = None
-        if overflow:
+        if self._inflow is not None and int(self._inflow.overflow.numpy()[0]):
+            fail = (
+                f"the inflow found no free slot (capacity {self.scene.inflow.capacity} of InflowOutflow is too small)"
+            )
+        elif overflow:
             fail = (
                 f"a particle has {overflow} neighbours, more than the {self.max_neighbors} slots "
                 f"(raise neighbor_capacity_factor from {self.params.neighbor_capacity_factor:g})"
@@ -511,7 +557,7 @@ class MPSSolver:
             fail = f"{nonfinite} fluid particles with NaN or inf position, velocity or pressure"
         elif outside:
             x = self.positions.numpy()
-            fluid = self.scene.kinds == 0
+            fluid = self.kinds.numpy() == 0
             bad = np.flatnonzero(fluid & np.any((x < self.scene.domain_lower) | (x > self.scene.domain_upper), axis=1))
             fail = (
                 f"{outside} fluid particles left the domain [{self.scene.domain_lower.tolist()}, "
@@ -565,4 +611,10 @@ class MPSSolver:
         }
         if self.thermal is not None:
             snap["temperature"] = self.thermal.numpy()  # [K]; the H5Part frames carry it (DESIGN.md)
+        if self._inflow is not None:  # the active particles only, their current kinds and stable ids
+            kinds = self.kinds.numpy().copy()
+            active = kinds != 3
+            snap = {k: v[active] if isinstance(v, np.ndarray) and len(v) == len(kinds) else v for k, v in snap.items()}
+            snap["kinds"] = kinds[active]
+            snap["ids"] = self._inflow.ids.numpy()[active].astype(np.int64)
         return snap
