@@ -36,7 +36,7 @@ def test_poiseuille_profile_within_two_percent(channel_run):
     # averaged over 0.2-1 s (the MPS velocity noise is ~10 % per particle). Issue bound: 2 % of u_max.
     # Measured 1.53 % (the rows next to the walls 8 % fast: the no-slip extrapolation of Morris et al.
     # (no_slip_wall = "linear") is exact for a linear profile only; with the paper's mirror wall the same run
-    # misses by 4.1 %, the wall rows 21 % fast).
+    # misses by 4.1-4.3 %, the wall rows 21 % fast; tools/channel_poiseuille.py).
     scene, solver, frames = channel_run
     height = scene.info["height"]
     rows = scene.info["rows"]
