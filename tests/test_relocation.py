@@ -98,3 +98,28 @@ def test_bad_relocation_is_refused_before_any_kernel(monkeypatch, change, messag
     with pytest.raises(ParameterError) as info:
         MPSSolver(scene, p, device="cpu")
     assert message in str(info.value), str(info.value)
+
+
+def test_ale_relocation_goes_back_its_fraction(device):
+    # "ale": d = theta (r^n - r_L). theta = 1 must be the Eulerian run bit for bit (30 steps), and after one step
+    # from rest the ALE point sits at r_L + theta (r^0 - r_L), r_L the pure-MPS position (the first step's
+    # Lagrangian stage is the same whatever the policy): theta = 0.5 halfway, to float32 round-off of the
+    # 0.2 m tank (1e-7 m).
+    p = MPSParams(particle_spacing=0.02)
+    scene = build_scene("still_water", p, water_depth=0.2, tank_width=0.2, tank_height=0.25)
+    fluid = scene.kinds == 0
+
+    def run(relocation, params, steps):
+        solver = MPSSolver(dataclasses.replace(scene, relocation=relocation), params, device=device)
+        for _ in range(steps):
+            solver.step(1e-3)
+        return solver.snapshot()
+
+    eul = run("eulerian", p, 30)
+    full = run("ale", p.replace(relocation_fraction=1.0), 30)
+    for key in ("positions", "velocities", "pressure"):
+        np.testing.assert_array_equal(full[key], eul[key], err_msg=key)
+    r_l = run(None, p, 1)["positions"][fluid]
+    half = run("ale", p.replace(relocation_fraction=0.5), 1)["positions"][fluid]
+    assert np.abs(r_l - scene.positions[fluid]).max() > 1e-6  # the points did move in the Lagrangian stage
+    np.testing.assert_allclose(half, r_l + 0.5 * (scene.positions[fluid] - r_l), rtol=0, atol=1e-7)
