@@ -91,8 +91,13 @@ def test_particles_are_created_and_removed_with_stable_ids(channel_run):
     assert solver.particle_count == scene.particle_count + scene.inflow.capacity
 
 
-def test_linear_no_slip_needs_wall_depths():
+def test_unsupported_combinations_are_refused():
     p = MPSParams(particle_spacing=0.02, no_slip_wall="linear")
     with pytest.raises(ParameterError, match="no_slip_wall = 'linear': needs scene.wall_depth"):
         MPSSolver(build_scene("still_water", p), p, device="cpu")
+    from warp_mps.thermal import with_temperature
+
+    p = MPSParams(particle_spacing=L0)
+    with pytest.raises(ParameterError, match="scene.inflow with 'temperature': not supported yet"):
+        MPSSolver(with_temperature(build_scene("channel", p), 300.0), p, device="cpu")
     wp.synchronize()

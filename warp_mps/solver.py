@@ -187,6 +187,12 @@ class MPSSolver:
             return
         from .thermal import check_temperature, thermal_time_step_limit
 
+        if scene.inflow is not None:
+            raise ParameterError(
+                "scene.inflow with 'temperature': not supported yet (the created particles would need an inflow "
+                "temperature and the field the capacity's slots)"
+            )
+
         if scene.temperature is None:
             raise ParameterError("scene.temperature = None: a scene declaring 'temperature' needs (N,) values [K]")
         check_temperature(scene.temperature, scene.thermal_conditions, scene.kinds)
