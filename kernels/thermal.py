@@ -30,6 +30,7 @@ class ThermalConstants:
     laplacian_scale: float  # 2 d / (lambda n0) of eq. 8 [1/m^2]
     diffusivity: float  # alpha = k / (rho C_p) [m^2/s]
     dim: int  # d
+    wall_model: int  # 0: a fixed wall enters with its T_w; 1: with the mirror 2 T_w - T_i
     source_rate: float  # S / (rho C_p) [K/s]
 
 
@@ -49,8 +50,9 @@ def conduct_heat(
 ):
     """Eq. 3 explicit: T_i <- T_i + dt (alpha <lap T>_i + S / (rho C_p)), <lap T> of eq. 8, for fluid i.
 
-    Walls (paper 2.5 for the layers): a THERMAL_FIXED neighbour enters with its stored temperature (the
-    Dirichlet value), a THERMAL_ADIABATIC one is left out (no pair term, so no flux through it). Pair terms
+    Walls (paper 2.5 for the layers): a THERMAL_FIXED neighbour enters with its stored temperature T_w (the
+    Dirichlet value; c.wall_model 1: with 2 T_w - T_i, as the paper's no-slip wall mirrors velocity), a
+    THERMAL_ADIABATIC one is left out (no pair term, so no flux through it). Pair terms
     (T_j - T_i) w_ij are antisymmetric, so fluid-fluid exchange conserves sum_i T_i exactly (up to round-off).
     Gather into temperature_out: every thread reads the old field only.
 
@@ -71,7 +73,10 @@ def conduct_heat(
         if conditions[j] != THERMAL_ADIABATIC:
             w = weight(wp.length(positions[j] - xi), c.radius)
             if w > 0.0:
-                s += (temperature[j] - ti) * w
+                tj = temperature[j]
+                if c.wall_model == 1 and conditions[j] == THERMAL_FIXED:
+                    tj = 2.0 * tj - ti  # the paper's no-slip mirror (2.5) applied to T
+                s += (tj - ti) * w
     y = dt * (c.diffusivity * c.laplacian_scale * s + c.source_rate) - compensation[i]
     t_new = ti + y
     compensation_out[i] = (t_new - ti) - y

@@ -196,6 +196,7 @@ BAD_PARAMS = {
     "thermal_conductivity": (-0.6, "thermal_conductivity = -0.6: allowed range is [0, 10000]"),
     "specific_heat": (0.0, "specific_heat = 0.0: allowed range is (0, 1e+06]"),
     "heat_source": (float("inf"), "heat_source = inf: must be a finite number"),
+    "thermal_wall": ("image", "thermal_wall = 'image': allowed values are fixed, mirror"),
     "mafl_scheme": ("central", "mafl_scheme = 'central': allowed values are upwind, quick, quickest"),
     "mafl_limiter": (0, "mafl_limiter = 0: allowed values are True, False"),
     "mafl_grid_spacing": (3.0, "mafl_grid_spacing = 3.0: allowed range is [0.25, 2]"),

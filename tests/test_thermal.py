@@ -31,6 +31,17 @@ def test_half_space_conduction_converges_at_first_order(device):
     assert all(0.85 <= k <= 1.15 for k in orders), f"L2 errors {errors}, observed orders {orders}"
 
 
+def test_mirrored_wall_temperature_cuts_the_half_space_error(device):
+    # thermal_wall = "mirror": a fixed wall particle enters eq. 8 as 2 T_w - T_i (the paper's no-slip mirror
+    # applied to T), which moves the effective Dirichlet layer from 0.83 l0 below the wall surface to within
+    # 0.2 l0 of it. Measured L2 errors 7.8e-3 and 5.1e-3 at 4 and 8 points per L, against 5.2e-2 and 2.6e-2 with
+    # "fixed" (2.8e-3 against 1.3e-2 at 16): asserted at least 3x smaller.
+    for resolution in (4, 8):
+        fixed = run_half_space(resolution, device=device)
+        mirror = run_half_space(resolution, device=device, params=MPSParams(thermal_wall="mirror"))
+        assert mirror.l2_error < fixed.l2_error / 3.0, (resolution, mirror.l2_error, fixed.l2_error)
+
+
 def test_steady_plate_conduction_converges_at_second_order(device):
     # Reference: T = T_0 + dT sin(pi x / L) sinh(pi y / L) / sinh(pi), harmonic; walls hold it at their own
     # positions. Eq. 8 on a lattice is exact for quadratics (tests/test_operators.py), so its truncation error is

@@ -117,6 +117,9 @@ class MPSParams:
     """C_p of eq. 3 [J/(kg K)] (water at 20 C); rho is `density`."""
     heat_source: float = 0.0
     """S of eq. 3: volumetric heat source in the fluid [W/m^3]."""
+    thermal_wall: str = "fixed"
+    """How a fixed-temperature wall particle enters eq. 8 for a fluid neighbour i: "fixed" (its T_w) or "mirror"
+    (2 T_w - T_i, as the paper's no-slip wall mirrors velocity: 5-7x smaller half-space error, docs/mafl.md)."""
     mafl_scheme: str = "quickest"
     """1D scheme on the MAFL local grid (kernels.mafl): "upwind" (first order), "quickest" (QUICK faces with
     Leonard's time-accurate terms, third order) or "quick" (QUICK's steady faces with one explicit Euler step:
@@ -169,6 +172,8 @@ class MPSParams:
         _check_range("mafl_grid_spacing", self.mafl_grid_spacing, 0.25, 2.0)
         _check_range("mafl_interpolation_radius", self.mafl_interpolation_radius, 1.5, 3.0)
         _check_range("relocation_fraction", self.relocation_fraction, 0.0, 1.0)
+        if self.thermal_wall not in ("fixed", "mirror"):
+            raise ParameterError(f"thermal_wall = {self.thermal_wall!r}: allowed values are fixed, mirror")
         if self.no_slip_wall not in ("mirror", "linear"):
             raise ParameterError(f"no_slip_wall = {self.no_slip_wall!r}: allowed values are mirror, linear")
         for name in (

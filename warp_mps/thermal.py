@@ -121,6 +121,7 @@ class ThermalField:
         c.diffusivity = thermal_diffusivity(params)
         c.source_rate = params.heat_source / (params.density * params.specific_heat)
         c.dim = params.dim
+        c.wall_model = {"fixed": 0, "mirror": 1}[params.thermal_wall]
         self.constants = c
         self.time_step_limit = thermal_time_step_limit(params, lattice)
         self.spacing = None
