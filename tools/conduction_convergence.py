@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import warp as wp  # noqa: E402
 
+from warp_mps import MPSParams  # noqa: E402
 from warp_mps.thermal_validation import np_erf, observed_orders, run_half_space, run_steady_plate  # noqa: E402
 
 
@@ -27,7 +28,12 @@ def main() -> None:
     wp.config.log_level = wp.LOG_WARNING
     half = [run_half_space(r, device=args.device) for r in (4, 8, 16)]
     plate = [run_steady_plate(r, device=args.device) for r in (8, 16, 32)]
-    for name, rs in (("half-space erf", half), ("steady plate", plate)):
+    mirror = [run_half_space(r, device=args.device, params=MPSParams(thermal_wall="mirror")) for r in (4, 8, 16)]
+    for name, rs in (
+        ("half-space erf", half),
+        ("half-space erf, thermal_wall = mirror", mirror),
+        ("steady plate", plate),
+    ):
         orders = observed_orders(rs)
         print(f"{name}:")
         for k, r in enumerate(rs):
@@ -37,7 +43,7 @@ def main() -> None:
                 f"L2 {r.l2_error:.3e}  max {r.max_error:.3e}  order {order}"
             )
     # effective Dirichlet position of the half-space: the shift d of the erf that fits each run best
-    for r in half:
+    for wall, r in [("fixed", r) for r in half] + [("mirror", r) for r in mirror]:
         shifts = np.linspace(-1.5, 1.5, 301)
         errs = [
             np.sqrt(np.mean((r.temperature - (373.15 - 80.0 * np_erf((r.y + s * r.particle_spacing) / 0.02))) ** 2))
@@ -45,7 +51,7 @@ def main() -> None:
         ]
         k = int(np.argmin(errs))
         print(
-            f"  half-space {r.resolution}: best-fit boundary {shifts[k]:.2f} l0 below the wall surface, "
+            f"  half-space {r.resolution} ({wall}): best-fit boundary {shifts[k]:.2f} l0 below the wall surface, "
             f"L2 {errs[k] / 80:.2e}"
         )
 
@@ -62,6 +68,7 @@ def main() -> None:
     ax[0].legend()
     for rs, mk, name in (
         (half, "o-", "half-space (fixed wall particles)"),
+        (mirror, "^-", "half-space (mirrored wall particles)"),
         (plate, "s-", "steady plate (exact wall data)"),
     ):
         h = np.array([r.particle_spacing for r in rs])
