@@ -36,7 +36,8 @@ class Scene:
     """Fluid leaving the box [domain_lower, domain_upper] stops the run [m]."""
     domain_upper: np.ndarray
     physics: frozenset[str]
-    """What the scene needs: 'gravity', 'viscosity', 'moving_walls', 'temperature' (eq. 3, warp_mps.thermal)."""
+    """What the scene needs: 'gravity', 'viscosity', 'moving_walls', 'temperature' (eq. 3, warp_mps.thermal),
+    'inflow' (warp_mps.inflow)."""
     options: Any
     info: dict
     moving_indices: np.ndarray | None = None
