@@ -12,10 +12,12 @@ from .diagnostics import reduce_step_health
 from .dirichlet import count_dirichlet_rows, pin_pressure_reference
 from .explicit import apply_viscosity_and_gravity, apply_viscosity_and_gravity_linear_wall
 from .inflow import INACTIVE, advance_inflow, remove_outflow
+from .layout import compute_number_density_slot_major, multiply_pressure_matrix_slot_major, transpose_rows
 from .mafl import MAFLConstants, compute_relocation, convect_mafl, relocate_points
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
 from .pcg import (
+    cast_values,
     compute_alpha,
     compute_beta,
     init_scalars,
@@ -44,6 +46,10 @@ from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
+    "compute_number_density_slot_major",
+    "multiply_pressure_matrix_slot_major",
+    "transpose_rows",
+    "cast_values",
     "DUMMY",
     "FLUID",
     "WALL",

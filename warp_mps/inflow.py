@@ -175,9 +175,12 @@ def extend_capacity(scene, params: MPSParams) -> tuple[np.ndarray, np.ndarray, n
 class InflowOutflowStage:
     """Device state of the inlet and outlet of a solver (free-slot stack, ids, the buffer)."""
 
-    def __init__(self, scene, *, particle_count: int, origin: np.ndarray, pitch: float, device):
+    def __init__(self, scene, *, particle_count: int, origin: np.ndarray, pitch: float, shift: np.ndarray, device):
+        """origin: where slot 0 would park [m]; shift: the solver's local origin (device x = scene x - shift)."""
         spec = scene.inflow
         self.spec = spec
+        self.inlet_x = float(spec.inlet_x - shift[0])
+        self.removal_x = float(spec.removal_x - shift[0])
         self.device = device
         n_scene = scene.particle_count
         # the stack can hold every slot (any particle may leave); it starts with the spare capacity, lowest on top
@@ -193,7 +196,7 @@ class InflowOutflowStage:
         self.overflow = wp.zeros(1, dtype=wp.int32, device=device)
         self.buffer = wp.array(spec.buffer_indices.astype(np.int32), dtype=wp.int32, device=device)
         self.prescribed = wp.array(spec.prescribed_velocity.astype(np.float32), dtype=wp.vec3, device=device)
-        self.origin = wp.vec3(*origin)
+        self.origin = wp.vec3(*(np.asarray(origin, np.float64) - shift))
         self.pitch = float(pitch)
 
     def advance(self, kinds, positions, velocities, dt: float) -> None:
@@ -202,14 +205,14 @@ class InflowOutflowStage:
         wp.launch(
             K.remove_outflow,
             dim=len(kinds),
-            inputs=[s.removal_x, self.origin, self.pitch],
+            inputs=[self.removal_x, self.origin, self.pitch],
             outputs=[kinds, positions, velocities, self.free_slots, self.free_count],
             device=self.device,
         )
         wp.launch(
             K.advance_inflow,
             dim=len(self.buffer),
-            inputs=[self.buffer, self.prescribed, s.inlet_x, s.buffer_length, s.wall_band, dt],
+            inputs=[self.buffer, self.prescribed, self.inlet_x, s.buffer_length, s.wall_band, dt],
             outputs=[
                 kinds,
                 positions,

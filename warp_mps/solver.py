@@ -44,6 +44,17 @@ class StepStats:
     """Largest fluid speed after the step [m/s]."""
 
 
+def local_origin(lower, upper) -> np.ndarray:
+    """Origin [m] (float64) the device positions are taken from. 0 for a scene whose centre lies within 8 of
+    its sizes from 0 (as all built-in scenes: the device arrays hold the scene's own coordinates); else the
+    domain's lower corner rounded to whole metres, so a scene moved by whole metres sees the same float32
+    offsets on the device and runs the same, bit for bit."""
+    lower, upper = np.asarray(lower, dtype=np.float64), np.asarray(upper, dtype=np.float64)
+    if np.abs(0.5 * (lower + upper)).max() <= 8.0 * float(np.max(upper - lower)):
+        return np.zeros(3)
+    return np.round(lower) + 0.0  # + 0.0: no -0.0
+
+
 class MPSSolver:
     """Advance a scene with the MPS method on `device` ('cpu', 'cuda:0', ... or None for Warp's default)."""
 
@@ -71,14 +82,19 @@ class MPSSolver:
             positions, velocities, kinds, park_origin, park_pitch = extend_capacity(scene, params)
         n = len(kinds)
         self.particle_count = n
-        self.positions = wp.array(positions, dtype=wp.vec3, device=d)
+        # Device positions are relative to self.origin (float64, host): a scene far from 0 keeps float32's
+        # resolution of its own size (a step's g dt^2 ~ 1e-5 m is below the float32 spacing at 1000 m).
+        self.origin = local_origin(scene.domain_lower, scene.domain_upper)
+        self.positions = wp.array(self._to_local(positions), dtype=wp.vec3, device=d)
         self.velocities = wp.array(velocities, dtype=wp.vec3, device=d)
         self.kinds = wp.array(kinds, dtype=wp.int8, device=d)
         self.ids = np.arange(n, dtype=np.int64)
         if scene.inflow is not None:
             from .inflow import InflowOutflowStage
 
-            self._inflow = InflowOutflowStage(scene, particle_count=n, origin=park_origin, pitch=park_pitch, device=d)
+            self._inflow = InflowOutflowStage(
+                scene, particle_count=n, origin=park_origin, pitch=park_pitch, shift=self.origin, device=d
+            )
         self.pressure = wp.zeros(n, dtype=float, device=d)
         self.number_density = wp.zeros(n, dtype=float, device=d)
         self.free_surface = wp.zeros(n, dtype=wp.uint8, device=d)
@@ -105,7 +121,13 @@ class MPSSolver:
         graph = params.cg_graph
         if graph == "auto":
             graph = "batch"  # "while" falls back to it on CUDA (warp_mps.pcg), and is no faster on the CPU
-        self.pcg = JacobiPCG(n, device=d, graph=graph)
+        cg_dtype = wp.float64 if params.cg_precision == "float64" else wp.float32
+        self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype)
+
+        # [0] dt [s], [1] 1/dt^2: read by the kernels on the device, so the captured stage graphs replay each step's dt
+        self._time_step = wp.zeros(2, dtype=float, device=d)
+        self._time_step_host = wp.zeros(2, dtype=float, device="cpu", pinned=d.is_cuda)
+        self._stage_graphs: dict[str, object] | None = {} if params.stage_graphs else None
 
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
@@ -144,8 +166,8 @@ class MPSSolver:
             self.mafl = MAFLConvection(n, params=params, device=d)
             self._relocation_fraction = relocation_fraction(scene.relocation, params)
             self._positions_previous = wp.zeros_like(self.positions)
-        self._lower = wp.vec3(*scene.domain_lower)
-        self._upper = wp.vec3(*scene.domain_upper)
+        self._lower = wp.vec3(*self._to_local(scene.domain_lower))
+        self._upper = wp.vec3(*self._to_local(scene.domain_upper))
         log.info(
             "MPS solver: %d particles (%d fluid), %dD, device %s, n0 = %.4f, lambda = %.4f l0^2, %d neighbour slots",
             n,
@@ -238,7 +260,7 @@ class MPSSolver:
         self._wavemaker = c
         idx = self.scene.moving_indices.astype(np.int32)
         self._moving = wp.array(idx, dtype=wp.int32, device=self.device)
-        self._moving_rest = wp.array(self.scene.positions[idx], dtype=wp.vec3, device=self.device)
+        self._moving_rest = wp.array(self._to_local(self.scene.positions[idx]), dtype=wp.vec3, device=self.device)
 
     def _move_walls(self, t: float) -> None:
         """Boundary stage: prescribed wall positions and velocities at time t (kernels.wall_motion)."""
@@ -312,32 +334,64 @@ class MPSSolver:
     def step(self, dt: float | None = None) -> StepStats:
         """Advance one step of the semi-implicit algorithm (Fig. 4); raise SimulationDiverged on failure."""
         dt = self.next_time_step() if dt is None else dt
-        if self.mafl is not None:
-            wp.copy(self._positions_previous, self.positions)  # r^n, the Eulerian relocation target
         if self.scene.wall_motion is not None:
             self._move_walls(self.time + dt)  # walls at t^{n+1}: the pressure solve sees where they will be
         if self._inflow is not None:
-            self._inflow.advance(self.kinds, self.positions, self.velocities, dt)  # outflow removal, inflow buffer
-        self._build_neighbors()
+            # outflow removal, inflow buffer to t^{n+1} (issue 7): launched directly, before the grid is built
+            self._inflow.advance(self.kinds, self.positions, self.velocities, dt)
+        if self.mafl is not None:
+            wp.copy(self._positions_previous, self.positions)  # r^n, the Eulerian relocation target
+        self._set_time_step(dt)
+        self.grid.build(self.positions, self.search_radius)  # outside the graphs: it may reallocate
+        self._run_stages("before the solve", self._stages_before_solve)
         if self.thermal is not None:
-            self._conduct_heat(dt)  # eq. 3 at r^n: T^{n+1} carried by the particles
-        self._apply_explicit_forces(dt)  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
-        if self.params.collision:
-            self._apply_collisions(dt)  # short-range inelastic pairs (textbook; optional)
-        self._compute_number_density()  # n* at r* (eq. 5)
-        self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
-        self._assemble_pressure(dt)  # eq. 10 with the Laplacian model
+            self._conduct_heat(dt)  # eq. 3 at r^n (positions are r^n until the correction): T^{n+1}, issue 7
         iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
-        self._correct(dt)  # pressure gradient (eq. 6) -> u, r at n+1
+        self._run_stages("after the solve", self._stages_after_solve)
         if self.mafl is not None:
             self._relocate_and_convect()  # MPS-MAFL: relocation, MAFL convection of u (and T) (paper section 3)
+            self._reduce_health()  # again, on the relocated state
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
         return StepStats(self.step_index, self.time, dt, iterations, residual, converged, max_speed)
 
+    def _stages_before_solve(self) -> None:
+        self._list_neighbors()
+        self._apply_explicit_forces()  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
+        if self.params.collision:
+            self._apply_collisions()  # short-range inelastic pairs (textbook; optional)
+        self._compute_number_density()  # n* at r* (eq. 5)
+        self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
+        self._assemble_pressure()  # eq. 10 with the Laplacian model
+
+    def _stages_after_solve(self) -> None:
+        self._store_pressure()
+        self._correct()  # pressure gradient (eq. 6) -> u, r at n+1
+        self._reduce_health()
+
+    def _run_stages(self, name: str, stages) -> None:
+        """The fixed-shape stages as one captured graph, replayed every step (params.stage_graphs), or launched."""
+        if self._stage_graphs is None:
+            stages()
+            return
+        graph = self._stage_graphs.get(name)
+        if graph is None:
+            with wp.ScopedCapture(device=self.device, force_module_load=True) as capture:
+                stages()
+            graph = self._stage_graphs[name] = capture.graph
+        wp.capture_launch(graph)
+
+    def _set_time_step(self, dt: float) -> None:
+        host = self._time_step_host.numpy()
+        host[0], host[1] = dt, 1.0 / (dt * dt)  # float32 of the float64 values, as a float kernel argument was
+        wp.copy(self._time_step, self._time_step_host)
+
     def _build_neighbors(self) -> None:
         self.grid.build(self.positions, self.search_radius)
+        self._list_neighbors()
+
+    def _list_neighbors(self) -> None:
         self._overflow.zero_()
         wp.launch(
             K.build_neighbor_list,
@@ -350,7 +404,9 @@ class MPSSolver:
     def _conduct_heat(self, dt: float) -> None:
         self.thermal.conduct(self.positions, self.neighbors, self.neighbor_counts, dt)
 
-    def _apply_explicit_forces(self, dt: float) -> None:
+    def _apply_explicit_forces(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         if self._wall_depth is not None:
             wp.launch(
                 K.apply_viscosity_and_gravity_linear_wall,
@@ -363,7 +419,7 @@ class MPSSolver:
                     self._wall_depth,
                     self.neighbors,
                     self.neighbor_counts,
-                    dt,
+                    self._time_step,
                 ],
                 outputs=[self.positions_star, self.velocities_star],
                 device=self.device,
@@ -379,13 +435,15 @@ class MPSSolver:
                 self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
-                dt,
+                self._time_step,
             ],
             outputs=[self.positions_star, self.velocities_star],
             device=self.device,
         )
 
-    def _apply_collisions(self, dt: float) -> None:
+    def _apply_collisions(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         # Gather from a copy of u*, r* so every thread sees the velocities before the stage.
         wp.copy(self._collision_positions, self.positions_star)
         wp.copy(self._collision_velocities, self.velocities_star)
@@ -401,7 +459,7 @@ class MPSSolver:
                 self.neighbor_counts,
                 self.params.collision_distance * l0,
                 self.params.restitution,
-                dt,
+                self._time_step,
             ],
             outputs=[self.positions_star, self.velocities_star],
             device=self.device,
@@ -440,7 +498,9 @@ class MPSSolver:
             device=self.device,
         )
 
-    def _assemble_pressure(self, dt: float) -> None:
+    def _assemble_pressure(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         wp.launch(
             K.assemble_pressure_system,
             dim=self.particle_count,
@@ -452,7 +512,7 @@ class MPSSolver:
                 self.number_density,
                 self.neighbors,
                 self.neighbor_counts,
-                1.0 / (dt * dt),
+                self._time_step,
             ],
             outputs=[
                 self.matrix_columns,
@@ -485,12 +545,20 @@ class MPSSolver:
             max_iterations=p.cg_max_iterations,
             check_every=p.cg_check_every,
         )
-        wp.copy(self.pressure, self.pcg.x)
-        if p.clamp_negative_pressure:
-            wp.launch(K.clamp_negative_pressure, dim=self.particle_count, inputs=[self.pressure], device=self.device)
         return result
 
-    def _correct(self, dt: float) -> None:
+    def _store_pressure(self) -> None:
+        """P from the CG solution (cast from float64 with cg_precision = "float64"), clamped at 0 if asked."""
+        if self.pcg.dtype == wp.float32:
+            wp.copy(self.pressure, self.pcg.x)
+        else:
+            wp.launch(K.cast_values, dim=self.particle_count, inputs=[self.pcg.x, self.pressure], device=self.device)
+        if self.params.clamp_negative_pressure:
+            wp.launch(K.clamp_negative_pressure, dim=self.particle_count, inputs=[self.pressure], device=self.device)
+
+    def _correct(self, dt: float | None = None) -> None:
+        if dt is not None:
+            self._set_time_step(dt)
         wp.launch(
             K.apply_pressure_gradient,
             dim=self.particle_count,
@@ -502,7 +570,7 @@ class MPSSolver:
                 self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
-                dt,
+                self._time_step,
             ],
             outputs=[self.positions, self.velocities],
             device=self.device,
@@ -535,8 +603,7 @@ class MPSSolver:
             device=self.device,
         )
 
-    def _check_health(self, cg_converged: bool) -> float:
-        """One host read per step: the divergence guard (DESIGN.md, Errors) and the next step's speed."""
+    def _reduce_health(self) -> None:
         self._max_speed.zero_()
         self._counters.zero_()
         wp.launch(
@@ -546,6 +613,10 @@ class MPSSolver:
             outputs=[self._max_speed, self._counters],
             device=self.device,
         )
+
+    def _check_health(self, cg_converged: bool) -> float:
+        """One host read per step (of _reduce_health's counters): the divergence guard (DESIGN.md, Errors) and
+        the next step's speed."""
         max_speed = float(self._max_speed.numpy()[0])
         nonfinite, outside = (int(v) for v in self._counters.numpy())
         overflow = int(self._overflow.numpy()[0])
@@ -562,7 +633,7 @@ class MPSSolver:
         elif nonfinite:
             fail = f"{nonfinite} fluid particles with NaN or inf position, velocity or pressure"
         elif outside:
-            x = self.positions.numpy()
+            x = self.positions.numpy() + self.origin
             fluid = self.kinds.numpy() == 0
             bad = np.flatnonzero(fluid & np.any((x < self.scene.domain_lower) | (x > self.scene.domain_upper), axis=1))
             fail = (
@@ -600,6 +671,21 @@ class MPSSolver:
         return max_speed
 
     # -- state ----------------------------------------------------------------------------------------
+    def _to_local(self, x) -> np.ndarray:
+        return (np.asarray(x, dtype=np.float64) - self.origin).astype(np.float32)
+
+    def global_positions(self) -> np.ndarray:
+        """Host copy of the positions [m] in the scene's frame: float32 when the local origin is 0 (the device
+        values as they are), float64 otherwise (the device's offsets from self.origin added in float64)."""
+        x = self.positions.numpy()
+        if not self.origin.any():
+            return x.copy()
+        return x.astype(np.float64) + self.origin
+
+    def set_positions(self, x) -> None:
+        """Positions [m] in the scene's frame into the device array (relative to self.origin)."""
+        self.positions.assign(self._to_local(x))
+
     def snapshot(self) -> dict[str, np.ndarray]:
         """Host copies of the particle state (positions, velocities [m/s], pressure [Pa], ...).
 
@@ -607,7 +693,7 @@ class MPSSolver:
         step would change under the caller.
         """
         snap = {
-            "positions": self.positions.numpy().copy(),
+            "positions": self.global_positions(),
             "velocities": self.velocities.numpy().copy(),
             "pressure": self.pressure.numpy().copy(),
             "number_density": self.number_density.numpy().copy(),
