@@ -101,3 +101,28 @@ def test_unsupported_combinations_are_refused():
     with pytest.raises(ParameterError, match="scene.inflow with 'temperature': not supported yet"):
         MPSSolver(with_temperature(build_scene("channel", p), 300.0), p, device="cpu")
     wp.synchronize()
+
+
+def test_channel_frames_hold_the_active_particles(tmp_path):
+    # DESIGN.md output contract: kind 0/1/2 only (free slots are not particles), unique int64 ids, one length per
+    # frame (it may change between frames); the USD stage's fluid points follow the same set.
+    from warp_mps.h5part import frame_count, read_frame
+    from warp_mps.outputs import FrameOutputs
+
+    p = MPSParams(particle_spacing=L0, kinematic_viscosity=1e-4, no_slip_wall="linear")
+    solver = MPSSolver(build_scene("channel", p, mean_velocity=U), p, device="cpu")
+    out = FrameOutputs(solver, fps=100.0, h5=str(tmp_path / "c.h5"), usd=str(tmp_path / "c.usda"))
+    for k in range(4):
+        solver.advance_to(0.05 * (k + 1))
+        out.write(solver, k)
+    out.close()
+    assert frame_count(tmp_path / "c.h5") == 4
+    last = read_frame(tmp_path / "c.h5", -1)
+    assert set(np.unique(last["kind"]).tolist()) == {0, 1, 2}
+    assert len(np.unique(last["id"])) == len(last["id"]) and last["id"].dtype == np.int64
+    assert last["id"].max() >= solver.scene.particle_count  # particles created during the run are in the frame
+    from pxr import Usd, UsdGeom
+
+    stage = Usd.Stage.Open(str(tmp_path / "c.usda"))
+    points = UsdGeom.Points(stage.GetPrimAtPath("/World/fluid")).GetPointsAttr().Get(3)
+    assert len(points) == int((last["kind"] == 0).sum())

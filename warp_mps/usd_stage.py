@@ -86,6 +86,7 @@ class UsdStageWriter:
         self.walls.CreateWidthsAttr(Vt.FloatArray.FromNumpy(np.full(len(walls), width, np.float32)))
         self.walls.CreateDisplayColorAttr([(0.5, 0.5, 0.5)])
         self.walls.CreateExtentAttr(UsdGeom.PointBased.ComputeExtent(self.walls.GetPointsAttr().Get()))
+        self._width_value = width
         self._width = Vt.FloatArray.FromNumpy(np.full(int(self._fluid_mask.sum()), width, np.float32))
         self.fluid.CreateWidthsAttr()
         self.fluid.SetWidthsInterpolation(UsdGeom.Tokens.vertex)
@@ -117,7 +118,8 @@ class UsdStageWriter:
 
         Vt = self._Vt
         k = self.frames if frame is None else int(frame)
-        m = self._fluid_mask
+        # the snapshot's kinds where it has them: a scene with inflow/outflow changes its fluid set every frame
+        m = np.asarray(snapshot["kinds"]) == 0 if "kinds" in snapshot else self._fluid_mask
         x = snapshot["positions"][m].astype(np.float32)
         v = snapshot["velocities"][m].astype(np.float32)
         speed = np.linalg.norm(v, axis=1).astype(np.float32)
@@ -125,6 +127,8 @@ class UsdStageWriter:
         points = Vt.Vec3fArray.FromNumpy(x)
         self.fluid.GetPointsAttr().Set(points, k)
         self.fluid.GetVelocitiesAttr().Set(Vt.Vec3fArray.FromNumpy(v), k)
+        if len(self._width) != len(x):
+            self._width = Vt.FloatArray.FromNumpy(np.full(len(x), self._width_value, np.float32))
         self.fluid.GetWidthsAttr().Set(self._width, k)
         if len(x):
             self.fluid.GetExtentAttr().Set(Vt.Vec3fArray.FromNumpy(np.stack([x.min(axis=0), x.max(axis=0)])), k)
