@@ -10,8 +10,10 @@ from .correction import apply_pressure_gradient
 from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
 from .dirichlet import count_dirichlet_rows, pin_pressure_reference
-from .explicit import apply_viscosity_and_gravity
+from .explicit import apply_viscosity_and_gravity, apply_viscosity_and_gravity_linear_wall
+from .inflow import INACTIVE, advance_inflow, remove_outflow
 from .layout import compute_number_density_slot_major, multiply_pressure_matrix_slot_major, transpose_rows
+from .mafl import MAFLConstants, compute_relocation, convect_mafl, relocate_points
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
 from .pcg import (
@@ -31,6 +33,15 @@ from .pressure import (
     initial_pressure_guess,
     multiply_pressure_matrix,
 )
+from .thermal import (
+    THERMAL_ADIABATIC,
+    THERMAL_FIXED,
+    THERMAL_FREE,
+    ThermalConstants,
+    conduct_heat,
+    conduct_heat_least_squares,
+    update_mirror_temperature,
+)
 from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
@@ -42,18 +53,30 @@ __all__ = [
     "DUMMY",
     "FLUID",
     "WALL",
+    "INACTIVE",
+    "MAFLConstants",
     "MPSConstants",
+    "THERMAL_ADIABATIC",
+    "THERMAL_FIXED",
+    "THERMAL_FREE",
+    "ThermalConstants",
     "WavemakerConstants",
+    "advance_inflow",
     "apply_wall_motion",
     "apply_collisions",
     "apply_pressure_gradient",
     "apply_viscosity_and_gravity",
+    "apply_viscosity_and_gravity_linear_wall",
     "assemble_pressure_system",
     "build_neighbor_list",
     "clamp_negative_pressure",
     "compute_alpha",
     "compute_beta",
     "compute_number_density",
+    "compute_relocation",
+    "convect_mafl",
+    "conduct_heat",
+    "conduct_heat_least_squares",
     "count_dirichlet_rows",
     "detect_free_surface",
     "divergence_pair",
@@ -66,9 +89,12 @@ __all__ = [
     "multiply_pressure_matrix",
     "pin_pressure_reference",
     "reduce_step_health",
+    "relocate_points",
+    "remove_outflow",
     "residual",
     "start_iteration",
     "update_direction",
+    "update_mirror_temperature",
     "update_running",
     "update_solution",
     "weight",

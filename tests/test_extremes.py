@@ -194,6 +194,17 @@ BAD_PARAMS = {
     "neighbor_skin": (float("nan"), "neighbor_skin = nan: must be a finite number"),
     "neighbor_capacity_factor": (0.5, "neighbor_capacity_factor = 0.5: allowed range is [1, 10]"),
     "max_speed": (-1.0, "max_speed = -1.0: allowed range is (0, inf]"),
+    # issue 7
+    "thermal_conductivity": (-0.6, "thermal_conductivity = -0.6: allowed range is [0, 10000]"),
+    "specific_heat": (0.0, "specific_heat = 0.0: allowed range is (0, 1e+06]"),
+    "heat_source": (float("inf"), "heat_source = inf: must be a finite number"),
+    "thermal_wall": ("image", "thermal_wall = 'image': allowed values are fixed, mirror"),
+    "mafl_scheme": ("central", "mafl_scheme = 'central': allowed values are upwind, quick, quickest"),
+    "mafl_limiter": (0, "mafl_limiter = 0: allowed values are True, False"),
+    "mafl_grid_spacing": (3.0, "mafl_grid_spacing = 3.0: allowed range is [0.25, 2]"),
+    "mafl_interpolation_radius": (1.0, "mafl_interpolation_radius = 1.0: allowed range is [1.5, 3]"),
+    "no_slip_wall": ("free", "no_slip_wall = 'free': allowed values are mirror, linear"),
+    "relocation_fraction": (1.5, "relocation_fraction = 1.5: allowed range is [0, 1]"),
 }
 
 

@@ -16,7 +16,12 @@ __all__ = [
     "PRESETS",
     "lattice_constants",
     "ParameterError",
+    "MAFL_SCHEMES",
 ]
+
+
+MAFL_SCHEMES = ("upwind", "quick", "quickest")
+"""1D schemes of the MAFL local grid (issue 7), in the order of their kernel codes (kernels.mafl)."""
 
 
 class ParameterError(ValueError):
@@ -112,6 +117,35 @@ class MPSParams:
     max_speed: float = 100.0
     """Fluid speed [m/s] above which the run is stopped as diverged."""
 
+    # -- issue 7: energy equation (eq. 3) and MPS-MAFL (paper section 3); used only by scenes that declare
+    # 'temperature' or a relocation policy (warp_mps.thermal, warp_mps.mafl) -----------------------------
+    thermal_conductivity: float = 0.598
+    """k of eq. 3 [W/(m K)] (water at 20 C)."""
+    specific_heat: float = 4182.0
+    """C_p of eq. 3 [J/(kg K)] (water at 20 C); rho is `density`."""
+    heat_source: float = 0.0
+    """S of eq. 3: volumetric heat source in the fluid [W/m^3]."""
+    thermal_wall: str = "fixed"
+    """How a fixed-temperature wall particle enters eq. 8 for a fluid neighbour i: "fixed" (its T_w) or "mirror"
+    (2 T_w - T_i, as the paper's no-slip wall mirrors velocity: 5-7x smaller half-space error, docs/mafl.md)."""
+    mafl_scheme: str = "quickest"
+    """1D scheme on the MAFL local grid (kernels.mafl): "upwind" (first order), "quickest" (QUICK faces with
+    Leonard's time-accurate terms, third order) or "quick" (QUICK's steady faces with one explicit Euler step:
+    anti-diffusive, -C/2 |u| l0, so unstable for pure convection; kept to show it, docs/mafl.md)."""
+    mafl_limiter: bool = True
+    """Leonard's ULTIMATE limiter on the QUICK / QUICKEST faces: no new extrema (monotone convection of steps)."""
+    mafl_grid_spacing: float = 1.0
+    """Spacing of the MAFL local grid / l0 (the grid widens to the relocation distance where that is larger,
+    so the Courant number on it stays <= 1)."""
+    mafl_interpolation_radius: float = 2.1
+    """Radius / l0 of the moving-least-squares fit that gives the values at the local grid points."""
+    no_slip_wall: str = "mirror"
+    """Wall or dummy velocity seen by the viscosity of a fluid neighbour: "mirror" (2 u_w - u_i, paper 2.5) or
+    "linear" (u_w - (d_j / d_i)(u_i - u_w), Morris et al. 1997; needs Scene.wall_depth, e.g. the channel)."""
+    relocation_fraction: float = 1.0
+    """theta of the "ale" relocation: points go back theta of their Lagrangian displacement (0: Lagrangian,
+    1: Eulerian)."""
+
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
             raise ParameterError(f"dim = {self.dim!r}: allowed values are 2, 3")
@@ -139,12 +173,26 @@ class MPSParams:
         _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
         _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
         _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
+        # issue 7
+        _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
+        _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)
+        _check_range("heat_source", self.heat_source, -1.0e12, 1.0e12)
+        if self.mafl_scheme not in MAFL_SCHEMES:
+            raise ParameterError(f"mafl_scheme = {self.mafl_scheme!r}: allowed values are {', '.join(MAFL_SCHEMES)}")
+        _check_range("mafl_grid_spacing", self.mafl_grid_spacing, 0.25, 2.0)
+        _check_range("mafl_interpolation_radius", self.mafl_interpolation_radius, 1.5, 3.0)
+        _check_range("relocation_fraction", self.relocation_fraction, 0.0, 1.0)
+        if self.thermal_wall not in ("fixed", "mirror"):
+            raise ParameterError(f"thermal_wall = {self.thermal_wall!r}: allowed values are fixed, mirror")
+        if self.no_slip_wall not in ("mirror", "linear"):
+            raise ParameterError(f"no_slip_wall = {self.no_slip_wall!r}: allowed values are mirror, linear")
         for name in (
             "cg_fail_on_cap",
             "minimum_pressure_gradient",
             "clamp_negative_pressure",
             "collision",
             "stage_graphs",
+            "mafl_limiter",
         ):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")

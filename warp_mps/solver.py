@@ -66,22 +66,35 @@ class MPSSolver:
         self.device = wp.get_device(device)
         self.lattice: LatticeConstants = lattice_constants(params)
         validate_run(scene, params, self.lattice, with_viscosity="viscosity" in scene.physics)  # before any kernel
+        self._validate_issue7(scene, params)
         self.constants = self._make_constants()
         self.time = 0.0
         self.step_index = 0
         self._last_max_speed = 0.0
         self.cg_unconverged_steps = 0
 
-        n = scene.particle_count
         d = self.device
+        positions, velocities, kinds = scene.positions, scene.velocities, scene.kinds
+        self._inflow = None
+        if scene.inflow is not None:  # issue 7: the scene's particles plus free slots, allocated once
+            from .inflow import extend_capacity
+
+            positions, velocities, kinds, park_origin, park_pitch = extend_capacity(scene, params)
+        n = len(kinds)
         self.particle_count = n
         # Device positions are relative to self.origin (float64, host): a scene far from 0 keeps float32's
         # resolution of its own size (a step's g dt^2 ~ 1e-5 m is below the float32 spacing at 1000 m).
         self.origin = local_origin(scene.domain_lower, scene.domain_upper)
-        self.positions = wp.array(self._to_local(scene.positions), dtype=wp.vec3, device=d)
-        self.velocities = wp.array(scene.velocities, dtype=wp.vec3, device=d)
-        self.kinds = wp.array(scene.kinds, dtype=wp.int8, device=d)
+        self.positions = wp.array(self._to_local(positions), dtype=wp.vec3, device=d)
+        self.velocities = wp.array(velocities, dtype=wp.vec3, device=d)
+        self.kinds = wp.array(kinds, dtype=wp.int8, device=d)
         self.ids = np.arange(n, dtype=np.int64)
+        if scene.inflow is not None:
+            from .inflow import InflowOutflowStage
+
+            self._inflow = InflowOutflowStage(
+                scene, particle_count=n, origin=park_origin, pitch=park_pitch, shift=self.origin, device=d
+            )
         self.pressure = wp.zeros(n, dtype=float, device=d)
         self.number_density = wp.zeros(n, dtype=float, device=d)
         self.free_surface = wp.zeros(n, dtype=wp.uint8, device=d)
@@ -128,6 +141,31 @@ class MPSSolver:
         candidates = np.flatnonzero(solved)
         self.pressure_reference = int(candidates[np.argmax(scene.positions[candidates, 1])])
         self._dirichlet_count = wp.zeros(1, dtype=wp.int32, device=d)
+        # Issue 7 stages, built only when the scene declares them: temperature (eq. 3) and MPS-MAFL.
+        self.thermal = None
+        if "temperature" in scene.physics:
+            from .thermal import ThermalField
+
+            self.thermal = ThermalField(
+                scene.temperature,
+                scene.kinds,
+                params=params,
+                lattice=self.lattice,
+                conditions=scene.thermal_conditions,
+                device=d,
+            )
+        self._wall_depth = None
+        if params.no_slip_wall == "linear":
+            depth = np.zeros(n, np.float32)
+            depth[: scene.particle_count] = scene.wall_depth
+            self._wall_depth = wp.array(depth, dtype=float, device=d)
+        self.mafl = None
+        if scene.relocation is not None:
+            from .mafl import MAFLConvection, relocation_fraction
+
+            self.mafl = MAFLConvection(n, params=params, device=d)
+            self._relocation_fraction = relocation_fraction(scene.relocation, params)
+            self._positions_previous = wp.zeros_like(self.positions)
         self._lower = wp.vec3(*self._to_local(scene.domain_lower))
         self._upper = wp.vec3(*self._to_local(scene.domain_upper))
         log.info(
@@ -142,6 +180,51 @@ class MPSSolver:
         )
 
     # -- set-up ---------------------------------------------------------------------------------------
+    @staticmethod
+    def _validate_issue7(scene: Scene, params: MPSParams) -> None:
+        """Temperature input and the explicit conduction limit, refused before any kernel (DESIGN.md, Errors)."""
+        from .mafl import check_relocation
+        from .params import ParameterError
+
+        check_relocation(scene.relocation)
+        if params.no_slip_wall == "linear":
+            depth = None if scene.wall_depth is None else np.asarray(scene.wall_depth)
+            if depth is None or depth.shape != (scene.particle_count,) or not np.all(np.isfinite(depth) & (depth >= 0)):
+                raise ParameterError(
+                    "no_slip_wall = 'linear': needs scene.wall_depth, (N,) finite depths >= 0 [m] (the channel scene "
+                    "has them)"
+                )
+        if scene.relocation is not None:
+            # The MAFL fit reaches 2 ds + R from a point at r_L (kernels.mafl); the list, built at r^n, holds
+            # every pair within the search radius less the 2 C l0 two points may close in by in one step.
+            reach = 2.0 * params.mafl_grid_spacing + params.mafl_interpolation_radius
+            room = params.search_radius_ratio - 2.0 * params.courant
+            if reach > room:
+                raise ParameterError(
+                    f"mafl_interpolation_radius = {params.mafl_interpolation_radius!r}: 2 mafl_grid_spacing + "
+                    f"mafl_interpolation_radius = {reach:g} l0 must be <= {room:g} l0, the neighbour list's reach "
+                    "(search radius less 2 courant; raise neighbor_skin)"
+                )
+        if "temperature" not in scene.physics:
+            return
+        from .thermal import check_temperature, thermal_time_step_limit
+
+        if scene.inflow is not None:
+            raise ParameterError(
+                "scene.inflow with 'temperature': not supported yet (the created particles would need an inflow "
+                "temperature and the field the capacity's slots)"
+            )
+
+        if scene.temperature is None:
+            raise ParameterError("scene.temperature = None: a scene declaring 'temperature' needs (N,) values [K]")
+        check_temperature(scene.temperature, scene.thermal_conditions, scene.kinds)
+        limit = thermal_time_step_limit(params, lattice_constants(params))
+        if params.fixed_time_step > limit:
+            raise ParameterError(
+                f"fixed_time_step = {params.fixed_time_step!r}: must be <= {limit:.4g} s, the explicit conduction "
+                "limit min(0.2 l0^2, lambda / (4 d)) / alpha of eq. 3 (warp_mps.thermal)"
+            )
+
     def _make_constants(self) -> K.MPSConstants:
         p, lat = self.params, self.lattice
         l0 = p.particle_spacing
@@ -229,6 +312,8 @@ class MPSSolver:
             dt = min(dt, math.sqrt(p.courant * p.particle_spacing / p.gravity))
         if "viscosity" in self.scene.physics:
             dt = min(dt, viscous_time_step_limit(p, self.lattice))
+        if self.thermal is not None:
+            dt = min(dt, self.thermal.time_step_limit)
         return dt
 
     def advance_to(self, target_time: float, on_step=None) -> StepStats | None:
@@ -251,11 +336,21 @@ class MPSSolver:
         dt = self.next_time_step() if dt is None else dt
         if self.scene.wall_motion is not None:
             self._move_walls(self.time + dt)  # walls at t^{n+1}: the pressure solve sees where they will be
+        if self._inflow is not None:
+            # outflow removal, inflow buffer to t^{n+1} (issue 7): launched directly, before the grid is built
+            self._inflow.advance(self.kinds, self.positions, self.velocities, dt)
+        if self.mafl is not None:
+            wp.copy(self._positions_previous, self.positions)  # r^n, the Eulerian relocation target
         self._set_time_step(dt)
         self.grid.build(self.positions, self.search_radius)  # outside the graphs: it may reallocate
         self._run_stages("before the solve", self._stages_before_solve)
+        if self.thermal is not None:
+            self._conduct_heat(dt)  # eq. 3 at r^n (positions are r^n until the correction): T^{n+1}, issue 7
         iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
         self._run_stages("after the solve", self._stages_after_solve)
+        if self.mafl is not None:
+            self._relocate_and_convect()  # MPS-MAFL: relocation, MAFL convection of u (and T) (paper section 3)
+            self._reduce_health()  # again, on the relocated state
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
@@ -306,9 +401,30 @@ class MPSSolver:
             device=self.device,
         )
 
+    def _conduct_heat(self, dt: float) -> None:
+        self.thermal.conduct(self.positions, self.neighbors, self.neighbor_counts, dt)
+
     def _apply_explicit_forces(self, dt: float | None = None) -> None:
         if dt is not None:
             self._set_time_step(dt)
+        if self._wall_depth is not None:
+            wp.launch(
+                K.apply_viscosity_and_gravity_linear_wall,
+                dim=self.particle_count,
+                inputs=[
+                    self.constants,
+                    self.positions,
+                    self.velocities,
+                    self.kinds,
+                    self._wall_depth,
+                    self.neighbors,
+                    self.neighbor_counts,
+                    self._time_step,
+                ],
+                outputs=[self.positions_star, self.velocities_star],
+                device=self.device,
+            )
+            return
         wp.launch(
             K.apply_viscosity_and_gravity,
             dim=self.particle_count,
@@ -460,6 +576,33 @@ class MPSSolver:
             device=self.device,
         )
 
+    def _relocate_and_convect(self) -> None:
+        """Relocate the fluid points after the Lagrangian step (Scene.relocation) and convect every carried field
+        for that relocation with MAFL (warp_mps.mafl): velocity, and temperature where the scene has it."""
+        theta = self._relocation_fraction
+        wp.launch(
+            K.compute_relocation,
+            dim=self.particle_count,
+            inputs=[self.kinds, self.positions, self._positions_previous, theta],
+            outputs=[self.mafl.displacement],
+            device=self.device,
+        )
+        self.mafl.convect(
+            self.positions,
+            self.kinds,
+            self.neighbors,
+            self.neighbor_counts,
+            vector=self.velocities,
+            scalar=self.thermal.temperature if self.thermal is not None else None,
+        )
+        wp.launch(
+            K.relocate_points,
+            dim=self.particle_count,
+            inputs=[self.kinds, self._positions_previous, self.mafl.displacement, theta],
+            outputs=[self.positions],
+            device=self.device,
+        )
+
     def _reduce_health(self) -> None:
         self._max_speed.zero_()
         self._counters.zero_()
@@ -478,7 +621,11 @@ class MPSSolver:
         nonfinite, outside = (int(v) for v in self._counters.numpy())
         overflow = int(self._overflow.numpy()[0])
         fail = None
-        if overflow:
+        if self._inflow is not None and int(self._inflow.overflow.numpy()[0]):
+            fail = (
+                f"the inflow found no free slot (capacity {self.scene.inflow.capacity} of InflowOutflow is too small)"
+            )
+        elif overflow:
             fail = (
                 f"a particle has {overflow} neighbours, more than the {self.max_neighbors} slots "
                 f"(raise neighbor_capacity_factor from {self.params.neighbor_capacity_factor:g})"
@@ -487,7 +634,7 @@ class MPSSolver:
             fail = f"{nonfinite} fluid particles with NaN or inf position, velocity or pressure"
         elif outside:
             x = self.positions.numpy() + self.origin
-            fluid = self.scene.kinds == 0
+            fluid = self.kinds.numpy() == 0
             bad = np.flatnonzero(fluid & np.any((x < self.scene.domain_lower) | (x > self.scene.domain_upper), axis=1))
             fail = (
                 f"{outside} fluid particles left the domain [{self.scene.domain_lower.tolist()}, "
@@ -545,7 +692,7 @@ class MPSSolver:
         Copies on every device: on the CPU wp.array.numpy() is a view of the live array, which the next
         step would change under the caller.
         """
-        return {
+        snap = {
             "positions": self.global_positions(),
             "velocities": self.velocities.numpy().copy(),
             "pressure": self.pressure.numpy().copy(),
@@ -554,3 +701,12 @@ class MPSSolver:
             "kinds": self.scene.kinds,
             "ids": self.ids,
         }
+        if self.thermal is not None:
+            snap["temperature"] = self.thermal.numpy()  # [K]; the H5Part frames carry it (DESIGN.md)
+        if self._inflow is not None:  # the active particles only, their current kinds and stable ids
+            kinds = self.kinds.numpy().copy()
+            active = kinds != 3
+            snap = {k: v[active] if isinstance(v, np.ndarray) and len(v) == len(kinds) else v for k, v in snap.items()}
+            snap["kinds"] = kinds[active]
+            snap["ids"] = self._inflow.ids.numpy()[active].astype(np.int64)
+        return snap
