@@ -12,7 +12,12 @@ from .diagnostics import reduce_step_health
 from .dirichlet import count_dirichlet_rows, pin_pressure_reference
 from .explicit import apply_viscosity_and_gravity, apply_viscosity_and_gravity_linear_wall
 from .inflow import INACTIVE, advance_inflow, remove_outflow
-from .layout import compute_number_density_slot_major, multiply_pressure_matrix_slot_major, transpose_rows
+from .layout import (
+    compute_number_density_slot_major,
+    multiply_pressure_matrix_row_major,
+    transpose_rows,
+    transpose_slots,
+)
 from .mafl import MAFLConstants, compute_relocation, convect_mafl, relocate_points
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
@@ -47,8 +52,9 @@ from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
     "compute_number_density_slot_major",
-    "multiply_pressure_matrix_slot_major",
+    "multiply_pressure_matrix_row_major",
     "transpose_rows",
+    "transpose_slots",
     "cast_values",
     "DUMMY",
     "FLUID",

@@ -1,9 +1,10 @@
-"""Slot-major copies of the neighbour list and the pressure matrix, for the benchmark's layout study.
+"""Other-layout copies of the neighbour list and the pressure matrix, for the benchmark's layout study.
 
-The solver stores the per-particle lists row-major ([particle, slot]): one thread reads its row
-contiguously, which suits the CPU, but on a GPU the 32 threads of a warp then read 32 rows max_neighbors
-apart per slot. Slot-major ([slot, particle]) makes those reads coalesced. `python -m warp_mps bench` times
-the number-density loop and the CG mat-vec on both layouts so the choice rests on a measurement.
+Row-major ([particle, slot]): one thread reads its row contiguously, which suits the CPU, but the 32
+threads of a GPU warp then read 32 rows max_neighbors apart per slot. Slot-major ([slot, particle]) makes
+those reads coalesced. The solver's neighbour list is row-major and its pressure matrix slot-major (chosen
+by this study: docs/benchmarks.md); `python -m warp_mps bench` times the number-density loop and the CG
+mat-vec on both layouts.
 """
 
 from typing import Any
@@ -24,6 +25,14 @@ def transpose_rows(rows: wp.array2d(dtype=Any), counts: wp.array[wp.int32], slot
 
 
 @wp.kernel
+def transpose_slots(slots: wp.array2d(dtype=Any), counts: wp.array[wp.int32], rows: wp.array2d(dtype=Any)):
+    """rows[i, k] = slots[k, i] for the stored entries k < counts[i]."""
+    i = wp.tid()
+    for k in range(counts[i]):
+        rows[i, k] = slots[k, i]
+
+
+@wp.kernel
 def compute_number_density_slot_major(
     positions: wp.array[wp.vec3],
     neighbors: wp.array2d[wp.int32],
@@ -41,7 +50,7 @@ def compute_number_density_slot_major(
 
 
 @wp.kernel
-def multiply_pressure_matrix_slot_major(
+def multiply_pressure_matrix_row_major(
     matrix_columns: wp.array2d[wp.int32],
     matrix_counts: wp.array[wp.int32],
     off_diagonal: wp.array2d[float],
@@ -49,9 +58,9 @@ def multiply_pressure_matrix_slot_major(
     x: wp.array[float],
     y: wp.array[float],
 ):
-    """y = A x as kernels.pressure.multiply_pressure_matrix, over slot-major entries [k, i]."""
+    """y = A x as kernels.pressure.multiply_pressure_matrix, over row-major entries [i, k]."""
     i = wp.tid()
     s = diagonal[i] * x[i]
     for k in range(matrix_counts[i]):
-        s += off_diagonal[k, i] * x[matrix_columns[k, i]]
+        s += off_diagonal[i, k] * x[matrix_columns[i, k]]
     y[i] = s

@@ -61,9 +61,9 @@ def export_system(solver: MPSSolver) -> tuple[sp.csr_matrix, np.ndarray, np.ndar
     unknown's off-diagonal entries only name unknowns (a known P_j = 0 moves nothing to b).
     """
     n = solver.particle_count
-    nb = solver.matrix_columns.numpy()
+    nb = solver.matrix_columns.numpy().T  # stored slot-major [slot, row]
     counts = solver.matrix_counts.numpy()
-    off = solver.off_diagonal.numpy().astype(np.float64)
+    off = solver.off_diagonal.numpy().T.astype(np.float64)
     diag = solver.diagonal.numpy().astype(np.float64)
     rhs = solver.rhs.numpy().astype(np.float64)
     slot = np.arange(nb.shape[1])[None, :] < counts[:, None]

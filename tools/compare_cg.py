@@ -36,9 +36,9 @@ s._detect_free_surface()
 s._assemble_pressure(dt)
 
 # the same matrix as BSR (1x1 blocks) from the neighbour-list slots
-nbr = s.matrix_columns.numpy()
+nbr = s.matrix_columns.numpy().T  # slot-major [slot, row]
 cnt = s.matrix_counts.numpy()
-off = s.off_diagonal.numpy()
+off = s.off_diagonal.numpy().T
 n = s.particle_count
 rows = np.repeat(np.arange(n), cnt)
 cols = np.concatenate([nbr[i, : cnt[i]] for i in range(n)])

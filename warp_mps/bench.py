@@ -160,14 +160,15 @@ def benchmark_state(
     stages["stages before the solve, launched"] = s._stages_before_solve
     if s._stage_graphs is not None:
         stages["stages before the solve, one graph"] = lambda: s._run_stages("before the solve", s._stages_before_solve)
-    # Layout study (kernels/layout.py): the same loops over slot-major copies of the list and the matrix.
+    # Layout study (kernels/layout.py): the same loops over a slot-major copy of the list and a row-major
+    # copy of the matrix (the solver's list is row-major, its matrix slot-major).
     n, m = s.particle_count, s.max_neighbors
     nbr_t = wp.zeros((m, n), dtype=wp.int32, device=s.device)
-    cols_t = wp.zeros((m, n), dtype=wp.int32, device=s.device)
-    vals_t = wp.zeros((m, n), dtype=float, device=s.device)
+    cols_t = wp.zeros((n, m), dtype=wp.int32, device=s.device)  # the matrix row-major (the solver's is slot-major)
+    vals_t = wp.zeros((n, m), dtype=float, device=s.device)
     wp.launch(K.transpose_rows, dim=n, inputs=[s.neighbors, s.neighbor_counts, nbr_t], device=s.device)
-    wp.launch(K.transpose_rows, dim=n, inputs=[s.matrix_columns, s.matrix_counts, cols_t], device=s.device)
-    wp.launch(K.transpose_rows, dim=n, inputs=[s.off_diagonal, s.matrix_counts, vals_t], device=s.device)
+    wp.launch(K.transpose_slots, dim=n, inputs=[s.matrix_columns, s.matrix_counts, cols_t], device=s.device)
+    wp.launch(K.transpose_slots, dim=n, inputs=[s.off_diagonal, s.matrix_counts, vals_t], device=s.device)
     density_t = wp.zeros_like(s.number_density)
     stages["number density, slot-major list"] = lambda: wp.launch(
         K.compute_number_density_slot_major,
@@ -176,8 +177,8 @@ def benchmark_state(
         outputs=[density_t],
         device=s.device,
     )
-    stages["CG mat-vec, slot-major matrix"] = lambda: wp.launch(
-        K.multiply_pressure_matrix_slot_major,
+    stages["CG mat-vec, row-major matrix"] = lambda: wp.launch(
+        K.multiply_pressure_matrix_row_major,
         dim=n,
         inputs=[cols_t, s.matrix_counts, vals_t, s.diagonal, pcg.p],
         outputs=[pcg.q],
@@ -187,7 +188,7 @@ def benchmark_state(
         {
             "CG mat-vec": 20,
             "number density": 5,
-            "CG mat-vec, slot-major matrix": 20,
+            "CG mat-vec, row-major matrix": 20,
             "number density, slot-major list": 5,
         }
         if s.device.is_cuda
@@ -243,7 +244,7 @@ def benchmark_state(
         "CG mat-vec": 16 * n + 8 * pairs["matrix"],
         "number density": 20 * n + 4 * pairs["list"],
     }
-    result["bytes"]["CG mat-vec, slot-major matrix"] = result["bytes"]["CG mat-vec"]
+    result["bytes"]["CG mat-vec, row-major matrix"] = result["bytes"]["CG mat-vec"]
     result["bytes"]["number density, slot-major list"] = result["bytes"]["number density"]
     result["particles_per_s"] = {
         k: n / st[k]["median_s"] for k in ("number density", "number density, slot-major list")

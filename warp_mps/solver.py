@@ -112,9 +112,10 @@ class MPSSolver:
         self.grid = wp.HashGrid(*self._grid_dims(), device=d)
 
         # Pressure system (eq. 10): compact rows (unknown neighbours inside r_e), at most the list's slots.
-        self.matrix_columns = wp.zeros((n, self.max_neighbors), dtype=wp.int32, device=d)
+        # slot-major [slot, row] (kernels.pressure): coalesced mat-vec reads on a GPU
+        self.matrix_columns = wp.zeros((self.max_neighbors, n), dtype=wp.int32, device=d)
         self.matrix_counts = wp.zeros(n, dtype=wp.int32, device=d)
-        self.off_diagonal = wp.zeros((n, self.max_neighbors), dtype=float, device=d)
+        self.off_diagonal = wp.zeros((self.max_neighbors, n), dtype=float, device=d)
         self.diagonal = wp.zeros(n, dtype=float, device=d)
         self.inv_diagonal = wp.zeros(n, dtype=float, device=d)
         self.rhs = wp.zeros(n, dtype=float, device=d)
