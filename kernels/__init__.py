@@ -13,7 +13,7 @@ from .dirichlet import count_dirichlet_rows, pin_pressure_reference
 from .explicit import apply_viscosity_and_gravity, apply_viscosity_and_gravity_linear_wall
 from .inflow import INACTIVE, advance_inflow, remove_outflow
 from .layout import (
-    compute_number_density_slot_major,
+    compute_number_density_row_major,
     multiply_pressure_matrix_row_major,
     transpose_rows,
     transpose_slots,
@@ -51,7 +51,7 @@ from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
-    "compute_number_density_slot_major",
+    "compute_number_density_row_major",
     "multiply_pressure_matrix_row_major",
     "transpose_rows",
     "transpose_slots",

@@ -38,7 +38,7 @@ def apply_collisions(
     dv = wp.vec3(0.0)
     d2_max = collision_distance * collision_distance
     for k in range(neighbor_counts[i]):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         r_ij = positions_star[j] - xi
         d2 = wp.dot(r_ij, r_ij)
         if d2 < d2_max and d2 > 0.0:

@@ -39,12 +39,12 @@ def apply_pressure_gradient(
     p_i = pressure[i]
     if c.minimum_pressure_gradient != 0:
         for k in range(count):
-            j = neighbors[i, k]
+            j = neighbors[k, i]
             if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
                 p_i = wp.min(p_i, pressure[j])
     grad = wp.vec3(0.0)
     for k in range(count):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         if kinds[j] != DUMMY:
             r_ij = positions_star[j] - xi
             w = weight(wp.length(r_ij), re)

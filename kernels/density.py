@@ -21,7 +21,7 @@ def compute_number_density(
     xi = positions[i]
     n = float(0.0)
     for k in range(neighbor_counts[i]):
-        n += weight(wp.length(positions[neighbors[i, k]] - xi), re)
+        n += weight(wp.length(positions[neighbors[k, i]] - xi), re)
     number_density[i] = n
 
 

@@ -37,7 +37,7 @@ def apply_viscosity_and_gravity(
     if c.viscosity_enabled != 0:
         lap = wp.vec3(0.0)
         for k in range(neighbor_counts[i]):
-            j = neighbors[i, k]
+            j = neighbors[k, i]
             w = weight(wp.length(positions[j] - xi), c.radius_laplacian)
             if w > 0.0:
                 vj = velocities[j]
@@ -84,13 +84,13 @@ def apply_viscosity_and_gravity_linear_wall(
     if c.viscosity_enabled != 0:
         di = float(1.0e30)
         for k in range(neighbor_counts[i]):
-            j = neighbors[i, k]
+            j = neighbors[k, i]
             if kinds[j] != FLUID and wall_depth[j] > 0.0:  # walls only (an inflow buffer has depth 0)
                 di = wp.min(di, wp.length(positions[j] - xi) - wall_depth[j])
         di = wp.max(di, 0.25 * c.particle_spacing)
         lap = wp.vec3(0.0)
         for k in range(neighbor_counts[i]):
-            j = neighbors[i, k]
+            j = neighbors[k, i]
             w = weight(wp.length(positions[j] - xi), c.radius_laplacian)
             if w > 0.0:
                 vj = velocities[j]

@@ -2,9 +2,9 @@
 
 Row-major ([particle, slot]): one thread reads its row contiguously, which suits the CPU, but the 32
 threads of a GPU warp then read 32 rows max_neighbors apart per slot. Slot-major ([slot, particle]) makes
-those reads coalesced. The solver's neighbour list is row-major and its pressure matrix slot-major (chosen
-by this study: docs/benchmarks.md); `python -m warp_mps bench` times the number-density loop and the CG
-mat-vec on both layouts.
+those reads coalesced. The solver's neighbour list and pressure matrix are slot-major (chosen by this
+study: docs/benchmarks.md); `python -m warp_mps bench` times the number-density loop and the CG mat-vec
+on row-major copies beside them.
 """
 
 from typing import Any
@@ -33,19 +33,19 @@ def transpose_slots(slots: wp.array2d(dtype=Any), counts: wp.array[wp.int32], ro
 
 
 @wp.kernel
-def compute_number_density_slot_major(
+def compute_number_density_row_major(
     positions: wp.array[wp.vec3],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
     re: float,
     number_density: wp.array[float],
 ):
-    """Eq. 5 as kernels.density.compute_number_density, over a slot-major list neighbors[k, i]."""
+    """Eq. 5 as kernels.density.compute_number_density, over a row-major list neighbors[i, k]."""
     i = wp.tid()
     xi = positions[i]
     n = float(0.0)
     for k in range(neighbor_counts[i]):
-        n += weight(wp.length(positions[neighbors[k, i]] - xi), re)
+        n += weight(wp.length(positions[neighbors[i, k]] - xi), re)
     number_density[i] = n
 
 

@@ -160,7 +160,7 @@ def interpolate_at(
     for k in range(count + 1):
         j = i
         if k < count:
-            j = neighbors[i, k]
+            j = neighbors[k, i]
         if kinds[j] == FLUID:
             dx = (positions[j] - xg) * inv
             w = fit_weight(wp.length(dx), c.fit_radius * inv)
@@ -188,7 +188,7 @@ def interpolate_at(
     for k in range(count + 1):
         j = i
         if k < count:
-            j = neighbors[i, k]
+            j = neighbors[k, i]
         if kinds[j] == FLUID:
             dx = (positions[j] - xg) * inv
             w = fit_weight(wp.length(dx), c.fit_radius * inv)

@@ -32,7 +32,7 @@ def build_neighbor_list(
             d = positions[j] - xi
             if wp.dot(d, d) < r2_max:
                 if count < max_neighbors:
-                    neighbors[i, count] = j
+                    neighbors[count, i] = j  # slot-major [slot, particle]: coalesced on a GPU
                 count += 1
     neighbor_counts[i] = wp.min(count, max_neighbors)
     if count > max_neighbors:

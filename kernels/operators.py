@@ -27,7 +27,7 @@ def evaluate_gradient(
     xi = positions[i]
     g = wp.vec3(0.0)
     for k in range(neighbor_counts[i]):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         r_ij = positions[j] - xi
         w = weight(wp.length(r_ij), re)
         if w > 0.0:
@@ -51,7 +51,7 @@ def evaluate_divergence(
     xi = positions[i]
     s = float(0.0)
     for k in range(neighbor_counts[i]):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         r_ij = positions[j] - xi
         w = weight(wp.length(r_ij), re)
         if w > 0.0:
@@ -76,6 +76,6 @@ def evaluate_laplacian(
     xi = positions[i]
     s = float(0.0)
     for k in range(neighbor_counts[i]):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         s += (phi[j] - phi[i]) * weight(wp.length(positions[j] - xi), re)
     out[i] = s * (2.0 * float(dim) / (lam * n0))

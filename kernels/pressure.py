@@ -60,7 +60,7 @@ def assemble_pressure_system(
     a_ii = float(0.0)
     stored = int(0)
     for k in range(neighbor_counts[i]):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         if kinds[j] != DUMMY:
             w = weight(wp.length(positions[j] - xi), c.radius_laplacian)
             if w > 0.0:

@@ -69,7 +69,7 @@ def conduct_heat(
     xi = positions[i]
     s = float(0.0)
     for k in range(neighbor_counts[i]):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         if conditions[j] != THERMAL_ADIABATIC:
             w = weight(wp.length(positions[j] - xi), c.radius)
             if w > 0.0:
@@ -122,7 +122,7 @@ def conduct_heat_least_squares(
     for k in range(neighbor_counts[i] + 1):
         j = i
         if k < neighbor_counts[i]:
-            j = neighbors[i, k]
+            j = neighbors[k, i]
         if conditions[j] != THERMAL_ADIABATIC:
             d = (positions[j] - xi) * inv
             w = fit_weight(wp.length(d), radius * inv)
@@ -142,7 +142,7 @@ def conduct_heat_least_squares(
     z, ok = solve_spd(m, rhs, size)
     lap = float(0.0)
     for k in range(neighbor_counts[i]):
-        j = neighbors[i, k]
+        j = neighbors[k, i]
         if conditions[j] != THERMAL_ADIABATIC:
             d = (positions[j] - xi) * inv
             w = fit_weight(wp.length(d), radius * inv)

@@ -75,7 +75,7 @@ def build_neighbor_list(
         overflow: optional int32 array of length 1 that receives the largest overflowing count.
 
     Returns:
-        (neighbors (N, max_neighbors) int32, counts (N,) int32) device arrays.
+        (neighbors (max_neighbors, N) int32, slot-major, counts (N,) int32) device arrays.
     """
     points = np.asarray(points, dtype=np.float64)
     if points.shape[1] == 2:
@@ -86,7 +86,7 @@ def build_neighbor_list(
     positions = wp.array(points.astype(np.float32), dtype=wp.vec3, device=device)
     grid = wp.HashGrid(*(dims or grid_dims(points, radius, dim)), device=device)
     grid.build(positions, radius)
-    neighbors = wp.zeros((n, max_neighbors), dtype=wp.int32, device=device)
+    neighbors = wp.zeros((max_neighbors, n), dtype=wp.int32, device=device)  # slot-major [slot, particle]
     counts = wp.zeros(n, dtype=wp.int32, device=device)
     if overflow is None:
         overflow = wp.zeros(1, dtype=wp.int32, device=device)
@@ -103,7 +103,7 @@ def build_neighbor_list(
 
 def neighbor_sets(neighbors: wp.array, counts: wp.array) -> list[list[int]]:
     """Host copy of the list: particle i's neighbour indices, in stored order (duplicates kept)."""
-    nb, c = neighbors.numpy(), counts.numpy()
+    nb, c = neighbors.numpy().T, counts.numpy()
     return [nb[i, : c[i]].tolist() for i in range(len(c))]
 
 

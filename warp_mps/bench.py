@@ -101,7 +101,7 @@ def benchmark_state(
 
     # neighbour interactions: pairs inside r_e of each loop, counted on the host once
     x = s.positions_star.numpy()
-    rows, cols = _listed_pairs(s.neighbors.numpy(), s.neighbor_counts.numpy())
+    rows, cols = _listed_pairs(s.neighbors.numpy().T, s.neighbor_counts.numpy())
     dist = np.linalg.norm(x[cols] - x[rows], axis=1)
     l0 = p.particle_spacing
     pairs = {
@@ -160,18 +160,18 @@ def benchmark_state(
     stages["stages before the solve, launched"] = s._stages_before_solve
     if s._stage_graphs is not None:
         stages["stages before the solve, one graph"] = lambda: s._run_stages("before the solve", s._stages_before_solve)
-    # Layout study (kernels/layout.py): the same loops over a slot-major copy of the list and a row-major
-    # copy of the matrix (the solver's list is row-major, its matrix slot-major).
+    # Layout study (kernels/layout.py): the same loops over row-major copies of the list and the matrix
+    # (the solver's are slot-major).
     n, m = s.particle_count, s.max_neighbors
-    nbr_t = wp.zeros((m, n), dtype=wp.int32, device=s.device)
+    nbr_t = wp.zeros((n, m), dtype=wp.int32, device=s.device)
     cols_t = wp.zeros((n, m), dtype=wp.int32, device=s.device)  # the matrix row-major (the solver's is slot-major)
     vals_t = wp.zeros((n, m), dtype=float, device=s.device)
-    wp.launch(K.transpose_rows, dim=n, inputs=[s.neighbors, s.neighbor_counts, nbr_t], device=s.device)
+    wp.launch(K.transpose_slots, dim=n, inputs=[s.neighbors, s.neighbor_counts, nbr_t], device=s.device)
     wp.launch(K.transpose_slots, dim=n, inputs=[s.matrix_columns, s.matrix_counts, cols_t], device=s.device)
     wp.launch(K.transpose_slots, dim=n, inputs=[s.off_diagonal, s.matrix_counts, vals_t], device=s.device)
     density_t = wp.zeros_like(s.number_density)
-    stages["number density, slot-major list"] = lambda: wp.launch(
-        K.compute_number_density_slot_major,
+    stages["number density, row-major list"] = lambda: wp.launch(
+        K.compute_number_density_row_major,
         dim=n,
         inputs=[s.positions_star, nbr_t, s.neighbor_counts, s.constants.radius_number_density],
         outputs=[density_t],
@@ -189,7 +189,7 @@ def benchmark_state(
             "CG mat-vec": 20,
             "number density": 5,
             "CG mat-vec, row-major matrix": 20,
-            "number density, slot-major list": 5,
+            "number density, row-major list": 5,
         }
         if s.device.is_cuda
         else {}
@@ -201,7 +201,7 @@ def benchmark_state(
     cg = s.pcg.last
     # the slot-major copies give the same numbers (else the timings compare different work)
     s._compute_number_density()
-    stages["number density, slot-major list"]()
+    stages["number density, row-major list"]()
     agrees = bool(np.array_equal(density_t.numpy(), s.number_density.numpy()))
     # the CG without its captured batches: the gain of the graphs
     graph_mode = pcg.graph
@@ -245,10 +245,8 @@ def benchmark_state(
         "number density": 20 * n + 4 * pairs["list"],
     }
     result["bytes"]["CG mat-vec, row-major matrix"] = result["bytes"]["CG mat-vec"]
-    result["bytes"]["number density, slot-major list"] = result["bytes"]["number density"]
-    result["particles_per_s"] = {
-        k: n / st[k]["median_s"] for k in ("number density", "number density, slot-major list")
-    }
+    result["bytes"]["number density, row-major list"] = result["bytes"]["number density"]
+    result["particles_per_s"] = {k: n / st[k]["median_s"] for k in ("number density", "number density, row-major list")}
     # the copies give the same numbers (else the timings compare different work)
     result["slot_major_agrees"] = agrees
     result["interactions_per_s"] = {

@@ -107,7 +107,8 @@ class MPSSolver:
         # Neighbour list sized from the lattice count, with room for compression near walls and impacts.
         self.max_neighbors = int(math.ceil(self.lattice.neighbor_count_search * params.neighbor_capacity_factor))
         self.search_radius = params.search_radius_ratio * params.particle_spacing
-        self.neighbors = wp.zeros((n, self.max_neighbors), dtype=wp.int32, device=d)
+        # slot-major [slot, particle] like the matrix: coalesced reads on a GPU (docs/benchmarks.md, layout study)
+        self.neighbors = wp.zeros((self.max_neighbors, n), dtype=wp.int32, device=d)
         self.neighbor_counts = wp.zeros(n, dtype=wp.int32, device=d)
         self.grid = wp.HashGrid(*self._grid_dims(), device=d)
 

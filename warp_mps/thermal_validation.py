@@ -65,7 +65,7 @@ def static_neighbors(
     slots = max_neighbors
     grid = wp.HashGrid(*dims, device=device)
     grid.build(positions, radius)
-    neighbors = wp.zeros((len(points), slots), dtype=wp.int32, device=device)
+    neighbors = wp.zeros((slots, len(points)), dtype=wp.int32, device=device)  # slot-major, as the solver's
     counts = wp.zeros(len(points), dtype=wp.int32, device=device)
     overflow = wp.zeros(1, dtype=wp.int32, device=device)
     wp.launch(
