@@ -19,11 +19,16 @@ parser.add_argument("--out", default="docs/bench/scaling.png")
 args = parser.parse_args()
 
 fig, ax = plt.subplots(figsize=(6, 4.2))
+groups = {}  # (device name, dim) -> [(particles, ms, date)], joined over files (one size per file is fine)
 for path in args.bench:
     rep = json.load(open(path))
-    n = [r["particles"] for r in rep["runs"]]
-    t = [r["stages"]["whole step"]["median_s"] * 1e3 for r in rep["runs"]]
-    ax.loglog(n, t, "o-", label=f"bench, {rep['device']} {rep['dim']}D ({rep['date']})")
+    for r in rep["runs"]:
+        key = (rep["device_name"], rep["dim"])
+        groups.setdefault(key, []).append((r["particles"], r["stages"]["whole step"]["median_s"] * 1e3, rep["date"]))
+for (name, dim), pts in groups.items():
+    pts.sort()
+    dates = sorted({d for _, _, d in pts})
+    ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"bench, {name} {dim}D ({', '.join(dates)})")
 for spec in args.runs:
     path, _, note = spec.partition("=")
     by_device = {}
