@@ -29,6 +29,14 @@ from .pressure import (
     initial_pressure_guess,
     multiply_pressure_matrix,
 )
+from .pressure_options import (
+    QuietPressureConstants,
+    apply_particle_shift,
+    apply_pressure_gradient_cmps,
+    assemble_pressure_system_quiet,
+    compute_minimum_pressure,
+    compute_particle_shift,
+)
 from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
@@ -37,17 +45,23 @@ __all__ = [
     "FLUID",
     "WALL",
     "MPSConstants",
+    "QuietPressureConstants",
     "WavemakerConstants",
     "apply_wall_motion",
     "apply_collisions",
+    "apply_particle_shift",
+    "apply_pressure_gradient_cmps",
     "apply_pressure_gradient",
     "apply_viscosity_and_gravity",
     "assemble_pressure_system",
+    "assemble_pressure_system_quiet",
     "build_neighbor_list",
     "clamp_negative_pressure",
     "compute_alpha",
     "compute_beta",
+    "compute_minimum_pressure",
     "compute_number_density",
+    "compute_particle_shift",
     "count_dirichlet_rows",
     "detect_free_surface",
     "divergence_pair",

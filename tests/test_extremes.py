@@ -192,6 +192,12 @@ BAD_PARAMS = {
     "neighbor_skin": (float("nan"), "neighbor_skin = nan: must be a finite number"),
     "neighbor_capacity_factor": (0.5, "neighbor_capacity_factor = 0.5: allowed range is [1, 10]"),
     "max_speed": (-1.0, "max_speed = -1.0: allowed range is (0, inf]"),
+    # issue 8: quiet pressure options
+    "pressure_source": ("sph", "pressure_source = 'sph': allowed values are density, hs, ecs, mixed"),
+    "mixed_source_weight": (-0.1, "mixed_source_weight = -0.1: allowed range is [0, 1]"),
+    "higher_order_laplacian": (1, "higher_order_laplacian = 1: allowed values are True, False"),
+    "cmps_gradient": ("yes", "cmps_gradient = 'yes': allowed values are True, False"),
+    "particle_shifting": (11.0, "particle_shifting = 11.0: allowed range is [0, 10]"),
 }
 
 

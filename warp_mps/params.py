@@ -16,7 +16,12 @@ __all__ = [
     "PRESETS",
     "lattice_constants",
     "ParameterError",
+    "PRESSURE_SOURCES",
 ]
+
+
+PRESSURE_SOURCES = ("density", "hs", "ecs", "mixed")
+"""Values of MPSParams.pressure_source (issue 8)."""
 
 
 class ParameterError(ValueError):
@@ -104,6 +109,25 @@ class MPSParams:
     max_speed: float = 100.0
     """Fluid speed [m/s] above which the run is stopped as diverged."""
 
+    # -- issue 8: quiet pressure options (docs/pressure_noise.md, warp_mps.pressure_options). The defaults are
+    # the scheme above; each option is opt-in and allocates or launches nothing while at its default.
+    pressure_source: str = "density"
+    """Source of the pressure Poisson equation: "density" (eq. 10, times `relaxation`), "hs" (the higher-order
+    source rho/(n0 dt) Dn/Dt of Khayyer & Gotoh 2009), "ecs" (hs plus the error-compensating terms of Khayyer &
+    Gotoh 2011) or "mixed" (velocity divergence plus mixed_source_weight times eq. 10's, Tanaka & Masunaga 2010)."""
+    mixed_source_weight: float = 0.01
+    """gamma of the "mixed" source: weight of the number-density term (n* - n0)/n0 next to the velocity
+    divergence (Tanaka & Masunaga 2010 used gamma << 1; 0 = divergence only)."""
+    higher_order_laplacian: bool = False
+    """Pressure Poisson equation with the higher-order Laplacian of Khayyer & Gotoh 2010 (weight r_e / r^3,
+    2D only) instead of eq. 8's."""
+    cmps_gradient: bool = False
+    """The antisymmetric, momentum-conserving pressure gradient of CMPS (Khayyer & Gotoh 2008) instead of eq. 6;
+    with minimum_pressure_gradient it subtracts the neighbourhood minima of both particles."""
+    particle_shifting: float = 0.0
+    """A of the particle shift dr_i = -A l0^2 grad(n)_i / n0 after each step (Fickian shifting of Lind et al.
+    2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
+
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
             raise ParameterError(f"dim = {self.dim!r}: allowed values are 2, 3")
@@ -129,7 +153,24 @@ class MPSParams:
         _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
         _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
         _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
-        for name in ("cg_fail_on_cap", "minimum_pressure_gradient", "clamp_negative_pressure", "collision"):
+        if self.pressure_source not in PRESSURE_SOURCES:
+            raise ParameterError(
+                f"pressure_source = {self.pressure_source!r}: allowed values are {', '.join(PRESSURE_SOURCES)}"
+            )
+        _check_range("mixed_source_weight", self.mixed_source_weight, 0.0, 1.0)
+        _check_range("particle_shifting", self.particle_shifting, 0.0, 10.0)
+        if self.higher_order_laplacian is True and self.dim != 2:
+            raise ParameterError(
+                f"higher_order_laplacian = True: 2D only (its weight r_e / r^3 is harmonic in 3D), dim = {self.dim}"
+            )
+        for name in (
+            "cg_fail_on_cap",
+            "minimum_pressure_gradient",
+            "clamp_negative_pressure",
+            "collision",
+            "higher_order_laplacian",
+            "cmps_gradient",
+        ):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")
         for name in ("cg_max_iterations", "cg_check_every"):

@@ -13,6 +13,7 @@ from . import kernels as K
 from .checks import validate_run, viscous_time_step_limit
 from .params import LatticeConstants, MPSParams, lattice_constants
 from .pcg import JacobiPCG
+from .pressure_options import make_quiet_constants, quiet_assembly
 from .scenes import Scene
 
 __all__ = ["MPSSolver", "StepStats", "SimulationDiverged"]
@@ -95,6 +96,15 @@ class MPSSolver:
         if graph == "auto":
             graph = "batch"  # "while" falls back to it on CUDA (warp_mps.pcg), and is no faster on the CPU
         self.pcg = JacobiPCG(n, device=d, graph=graph)
+        # Quiet-pressure options (issue 8): constants and arrays only for the options that are on.
+        self._quiet_assembly = quiet_assembly(params)
+        self._quiet = None
+        if self._quiet_assembly or params.cmps_gradient or params.particle_shifting > 0.0:
+            self._quiet = make_quiet_constants(params, self.lattice)
+        if params.cmps_gradient:
+            self._minimum_pressure = wp.zeros(n, dtype=float, device=d)
+        if params.particle_shifting > 0.0:
+            self._shift = wp.zeros_like(self.positions)
 
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
@@ -240,6 +250,8 @@ class MPSSolver:
         self._assemble_pressure(dt)  # eq. 10 with the Laplacian model
         iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
         self._correct(dt)  # pressure gradient (eq. 6) -> u, r at n+1
+        if self.params.particle_shifting > 0.0:
+            self._shift_particles()  # Fickian shifting (Lind et al. 2012; optional)
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
@@ -329,6 +341,19 @@ class MPSSolver:
         )
 
     def _assemble_pressure(self, dt: float) -> None:
+        if self._quiet_assembly:
+            self._assemble_pressure_quiet(dt)
+        else:
+            self._assemble_pressure_paper(dt)
+        wp.launch(
+            K.initial_pressure_guess,
+            dim=self.particle_count,
+            inputs=[self.kinds, self.free_surface, self.pressure],
+            outputs=[self.pcg.x],
+            device=self.device,
+        )
+
+    def _assemble_pressure_paper(self, dt: float) -> None:
         wp.launch(
             K.assemble_pressure_system,
             dim=self.particle_count,
@@ -352,11 +377,32 @@ class MPSSolver:
             ],
             device=self.device,
         )
+
+    def _assemble_pressure_quiet(self, dt: float) -> None:
+        """Eq. 10 with another source and/or the higher-order Laplacian (kernels.pressure_options)."""
         wp.launch(
-            K.initial_pressure_guess,
+            K.assemble_pressure_system_quiet,
             dim=self.particle_count,
-            inputs=[self.kinds, self.free_surface, self.pressure],
-            outputs=[self.pcg.x],
+            inputs=[
+                self.constants,
+                self._quiet,
+                self.positions_star,
+                self.velocities_star,
+                self.kinds,
+                self.free_surface,
+                self.number_density,
+                self.neighbors,
+                self.neighbor_counts,
+                dt,
+            ],
+            outputs=[
+                self.matrix_columns,
+                self.matrix_counts,
+                self.off_diagonal,
+                self.diagonal,
+                self.inv_diagonal,
+                self.rhs,
+            ],
             device=self.device,
         )
 
@@ -379,6 +425,9 @@ class MPSSolver:
         return result
 
     def _correct(self, dt: float) -> None:
+        if self.params.cmps_gradient:
+            self._correct_cmps(dt)
+            return
         wp.launch(
             K.apply_pressure_gradient,
             dim=self.particle_count,
@@ -394,6 +443,61 @@ class MPSSolver:
             ],
             outputs=[self.positions, self.velocities],
             device=self.device,
+        )
+
+    def _correct_cmps(self, dt: float) -> None:
+        """The correction with the momentum-conserving CMPS gradient (Khayyer & Gotoh 2008)."""
+        wp.launch(
+            K.compute_minimum_pressure,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self.positions_star,
+                self.pressure,
+                self.kinds,
+                self.neighbors,
+                self.neighbor_counts,
+            ],
+            outputs=[self._minimum_pressure],
+            device=self.device,
+        )
+        wp.launch(
+            K.apply_pressure_gradient_cmps,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self.positions_star,
+                self.velocities_star,
+                self.pressure,
+                self._minimum_pressure,
+                self.kinds,
+                self.neighbors,
+                self.neighbor_counts,
+                dt,
+            ],
+            outputs=[self.positions, self.velocities],
+            device=self.device,
+        )
+
+    def _shift_particles(self) -> None:
+        """Fickian particle shifting on the number density (Lind et al. 2012), gathered then applied."""
+        wp.launch(
+            K.compute_particle_shift,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self._quiet,
+                self.positions,
+                self.kinds,
+                self.free_surface,
+                self.neighbors,
+                self.neighbor_counts,
+            ],
+            outputs=[self._shift],
+            device=self.device,
+        )
+        wp.launch(
+            K.apply_particle_shift, dim=self.particle_count, inputs=[self._shift, self.positions], device=self.device
         )
 
     def _check_health(self, cg_converged: bool) -> float:
