@@ -203,7 +203,7 @@ def test_cmps_gradient_conserves_linear_and_angular_momentum(device, lattice, ne
     bound = len(points) * (40 + ROUNDINGS_PER_TERM) * U32 * scale
     total = np.abs(du.sum(axis=0)).max()
     assert total <= bound, f"sum du = {total:.3g} > {bound:.3g}"
-    torque = np.abs(np.cross(points[:, :2], du[:, :2]).sum())
+    torque = abs(float(np.sum(points[:, 0] * du[:, 1] - points[:, 1] * du[:, 0])))
     assert torque <= bound * np.abs(points).max() * 2, torque
     assert np.abs(du_paper.sum(axis=0)).max() > 100 * bound
 
