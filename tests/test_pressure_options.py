@@ -293,3 +293,41 @@ def test_default_step_runs_and_allocates_nothing_new(monkeypatch):
     names, _ = launched_kernels(monkeypatch, on)
     assert QUIET_KERNELS <= names, QUIET_KERNELS - names
     assert "assemble_pressure_system" not in names and "apply_pressure_gradient" not in names
+
+
+def test_count_spikes_counts_runs_above_the_threshold():
+    from warp_mps.pressure_noise import count_spikes
+
+    # three separate excursions above 1.0 (one of them two samples long, one at the very start)
+    excess = np.array([1.5, 0.0, 0.2, 1.1, 1.2, 0.9, 0.0, 3.0, 0.5])
+    assert count_spikes(excess, 1.0) == 3
+    assert count_spikes(excess, 5.0) == 0
+    assert count_spikes(np.zeros(0), 1.0) == 0
+
+
+def test_best_combination_still_water_coarse_is_hydrostatic(device):
+    # The recommended still-water combination (docs/pressure_noise.md) at h/l0 = 10, 0.5 s settle + 0.5 s average:
+    # the bounds of tests/test_validation.py's coarse case (10 %: the surface layer's l0/2 of head is 5 % of
+    # rho g h at this resolution), and its scatter no larger than the default scheme's on the same run.
+    from warp_mps.pressure_noise import VARIANTS, measure_still_water
+
+    kw = {"resolution": 10, "device": device, "settle_time": 0.5, "average_time": 0.5}
+    best = measure_still_water(VARIANTS["best"], **kw)
+    default = measure_still_water({}, **kw)
+    assert best.diverged is None, best.diverged
+    assert abs(best.slope_ratio - 1.0) < 0.10, best.slope_ratio
+    assert abs(best.bottom_ratio - 1.0) < 0.10, best.bottom_ratio
+    assert abs(best.mean_n_ratio - 1.0) < 0.02, best.mean_n_ratio
+    assert best.scatter < default.scatter, (best.scatter, default.scatter)
+
+
+@pytest.mark.slow
+def test_best_combination_meets_the_still_water_target():
+    # Issue 8's target at h/l0 = 20 (1 s settle, 1 s average): particle scatter below 5 % of rho g h and the bottom
+    # pressure within 2 %; the default scheme measures 12.5 % and 0.981 on the same run (docs/validation.md).
+    from warp_mps.pressure_noise import VARIANTS, measure_still_water
+
+    r = measure_still_water(VARIANTS["best"], device="cpu")
+    assert r.diverged is None, r.diverged
+    assert r.scatter < 0.05, r.scatter
+    assert abs(r.bottom_ratio - 1.0) < 0.02, r.bottom_ratio

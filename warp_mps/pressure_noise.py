@@ -5,8 +5,9 @@ parameters (VARIANTS, or --set on top of the defaults), the instantaneous partic
 RMS(p - rho g (h - y)) / (rho g h) averaged over the settled period, the scatter of the time-mean pressure,
 and the bottom pressure of the hydrostatic fit (warp_mps.validation.run_still_water, h/l0 = 20 by default).
 `python -m warp_mps.pressure_noise probe [--variants ...]` runs the dam break and records, every step, the mean
-pressure of the wall particles on a patch of the downstream wall near the bed, with the front against Martin &
-Moyce and the conservation checks; --png plots the histories. docs/pressure_noise.md holds the figures.
+pressure of the wall particles on a patch of the downstream wall near the bed, with the conservation checks;
+--png plots the histories. `front` runs warp_mps.validation.run_dam_break per variant (the front against Martin
+& Moyce, as tests/test_validation.py bounds it). docs/pressure_noise.md holds the figures.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from .analysis import compare_with_reference, dam_break_front, hydrostatic_fit, load_reference, main_body
+from .analysis import hydrostatic_fit, main_body
 from .params import MPSParams
 
 __all__ = [
@@ -48,6 +49,12 @@ VARIANTS: dict[str, dict] = {
     "no_clamp": {"clamp_negative_pressure": False},
     "no_minimum_gradient": {"minimum_pressure_gradient": False},
     "no_collision": {"collision": False},
+    # the divergence-type sources with the Laplacian on the gradient's r_e = 2.1 l0 (stable, see the docs)
+    "hs_re2.1": {"pressure_source": "hs", "radius_laplacian": 2.1},
+    "ecs_re2.1": {"pressure_source": "ecs", "radius_laplacian": 2.1},
+    "mixed_re2.1": {"pressure_source": "mixed", "radius_laplacian": 2.1},
+    "re2.1": {"radius_laplacian": 2.1},
+    "best": {"higher_order_laplacian": True, "particle_shifting": 0.03},
 }
 
 
@@ -142,8 +149,6 @@ class WallProbe:
     """RMS of the probe minus its running median (5 ms) after the impact, over rho g a"""
     peak: float = math.nan
     """largest probe pressure over rho g a"""
-    front_rms: float = math.nan
-    """RMS of Z - Z_exp over T <= 3 against Martin & Moyce (warp_mps.validation's measure)"""
     fluid_count: tuple[int, int] = (0, 0)
     outside: int = 0
     max_n_deviation: float = 0.0
@@ -174,7 +179,6 @@ def measure_wall_probe(
     device: str | None = None,
     probe_height_ratio: float = 0.2,
     spike_threshold_ratio: float = 0.5,
-    assets: str | None = None,
 ) -> WallProbe:
     """Koshizuka & Oka's dam break (a = 0.146 m, a/l0 = resolution) to `end_time` [s] with MPSParams(**changes).
 
@@ -213,7 +217,7 @@ def measure_wall_probe(
         body = main_body(pos, kd, l0)
         near = body[pos[body, 0] > x_wall - 0.5 * l0 - 2.0 * l0]
         eta = float(pos[near, 1].max() + 0.5 * l0) if len(near) else 0.0
-        frames.append((s.time, dam_break_front(pos, kd, l0), eta))
+        frames.append((s.time, eta))
         interior = (kd == 0) & (snap["free_surface"] == 0)
         if k > 0 and interior.any():
             n_dev[0] = max(n_dev[0], abs(float(snap["number_density"][interior].mean()) / n0 - 1.0))
@@ -226,7 +230,7 @@ def measure_wall_probe(
     if not rows or len(frames) < 2:
         return out
     t, pr = (np.array(c) for c in zip(*rows, strict=True))
-    ft, front, eta = (np.array(c) for c in zip(*frames, strict=True))
+    ft, eta = (np.array(c) for c in zip(*frames, strict=True))
     out.t, out.pressure, out.frame_t, out.wall_depth = t, pr, ft, eta
     y_c = 0.5 * height
     out.quasi_static = p.density * p.gravity * np.maximum(np.interp(t, ft, eta) - y_c, 0.0)
@@ -240,10 +244,6 @@ def measure_wall_probe(
         dt_med = float(np.median(np.diff(t))) if len(t) > 1 else 1e-3
         smooth = _running_median(pr, max(3, int(round(5e-3 / dt_med))))
         out.noise_rms = float(np.sqrt(np.mean((pr[k:] - smooth[k:]) ** 2)) / rho_g_a)
-    T = ft * math.sqrt(2.0 * p.gravity / a_sim)
-    if T.max() >= 3.0:
-        ref = load_reference("martin_moyce_1952_front_n2.csv", assets)
-        out.front_rms = compare_with_reference(T, front / a_sim, ref, 3.0)["rms"]
     snap = solver.snapshot()
     fluid_x = snap["positions"][scene.kinds == 0]
     out.outside = int(np.sum(np.any((fluid_x < scene.domain_lower) | (fluid_x > scene.domain_upper), axis=1)))
@@ -296,7 +296,41 @@ def _still_water(args) -> int:
     if args.json:
         with open(args.json, "w") as f:
             json.dump(rows, f, indent=1)
+    if args.png:
+        _plot_still_water(rows, args.png)
     return 0
+
+
+def _plot_still_water(rows: list[dict], path: str) -> None:
+    """Bars of the scatter and the bottom-pressure error per variant, with the issue's targets (5 %, 2 %)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    names = [r["variant"] for r in rows]
+    y = np.arange(len(rows))
+    fig, (ax_s, ax_b) = plt.subplots(1, 2, figsize=(11, 0.35 * len(rows) + 1.5), sharey=True)
+    for ax, key, target, label in (
+        (ax_s, "scatter", 0.05, "particle scatter RMS(p - rho g (h - y)) / (rho g h)"),
+        (ax_b, "bottom_error", 0.02, "bottom pressure / (rho g h) - 1"),
+    ):
+        values = [r["bottom_ratio"] - 1.0 if key == "bottom_error" else r[key] for r in rows]
+        diverged = [r["diverged"] is not None for r in rows]
+        ax.barh(y, [0.0 if d else v for v, d in zip(values, diverged, strict=True)], color="tab:blue")
+        for k, d in enumerate(diverged):
+            if d:
+                ax.text(0.0, k, " diverged", va="center", fontsize=8, color="tab:red")
+        ax.axvline(target, color="k", ls="--", lw=0.8)
+        if key == "bottom_error":
+            ax.axvline(-target, color="k", ls="--", lw=0.8)
+        ax.set_xlabel(label)
+        ax.grid(axis="x", alpha=0.3)
+    ax_s.set_yticks(y, names)
+    ax_s.invert_yaxis()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
 
 
 def _probe(args) -> int:
@@ -309,7 +343,7 @@ def _probe(args) -> int:
         state = f"diverged: {r.diverged}" if r.diverged else ""
         print(
             f"{name:<24} peak {r.peak:6.2f} rho g a, spikes {r.spikes:3d} (> {r.spike_threshold:.0f} Pa over "
-            f"quasi-static), noise RMS {r.noise_rms:.3f} rho g a, front RMS {r.front_rms:.3f}, fluid "
+            f"quasi-static), noise RMS {r.noise_rms:.3f} rho g a, fluid "
             f"{r.fluid_count[0]}/{r.fluid_count[1]}, outside {r.outside}, max |n/n0 - 1| {r.max_n_deviation:.4f}, "
             f"{r.steps} steps, {r.wall_seconds:.1f} s {state}",
             file=sys.stderr,
@@ -334,6 +368,50 @@ def _probe(args) -> int:
             )
     if args.png:
         _plot_probe(results, args.png)
+    return 0
+
+
+def _front(args) -> int:
+    """The dam-break front against Martin & Moyce and the conservation checks, per variant (item 4)."""
+    from pathlib import Path
+
+    from .solver import SimulationDiverged
+    from .validation import run_dam_break
+
+    assets = str(Path(__file__).resolve().parent.parent / "assets")
+    rows = []
+    for name, changes in _selected(args):
+        try:
+            r = run_dam_break(args.resolution, device=args.device, params=MPSParams(**changes), assets=assets)
+        except SimulationDiverged as e:
+            rows.append({"variant": name, "changes": changes, "diverged": str(e)})
+            print(f"{name:<24} diverged: {e}", file=sys.stderr)
+            continue
+        row = {
+            "variant": name,
+            "changes": changes,
+            "front_rms": r.front["rms"],
+            "front_mean_relative": r.front["mean_relative"],
+            "height_rms": r.height["rms"],
+            "fluid_count_start_end": r.fluid_count,
+            "outside": r.outside,
+            "max_interior_n_deviation": r.max_n_deviation,
+            "steps": r.steps,
+            "wall_seconds": r.wall_seconds,
+            "mean_cg_iterations": r.mean_cg_iterations,
+            "diverged": None,
+        }
+        rows.append(row)
+        print(
+            f"{name:<24} front RMS {r.front['rms']:.3f} (lead {r.front['mean_relative']:+.1%}), height RMS "
+            f"{r.height['rms']:.3f}, fluid {r.fluid_count[0]}/{r.fluid_count[1]}, outside {r.outside}, "
+            f"max |n/n0 - 1| {r.max_n_deviation:.4f}, {r.steps} steps, {r.wall_seconds:.1f} s, "
+            f"CG {r.mean_cg_iterations:.0f}/step",
+            file=sys.stderr,
+        )
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
     return 0
 
 
@@ -371,7 +449,12 @@ def main(argv: list[str] | None = None) -> int:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     sub = parser.add_subparsers(dest="command", required=True)
-    for name, help_text in (("still-water", "still-water scatter"), ("probe", "dam-break wall-pressure probe")):
+    commands = (
+        ("still-water", "still-water scatter"),
+        ("probe", "dam-break wall-pressure probe"),
+        ("front", "dam-break front against Martin & Moyce, conservation"),
+    )
+    for name, help_text in commands:
         s = sub.add_parser(name, help=help_text, formatter_class=argparse.ArgumentDefaultsHelpFormatter)
         s.add_argument("--variants", nargs="+", help=f"named parameter sets: {', '.join(VARIANTS)}")
         s.add_argument("--set", action="append", metavar="KEY=VALUE", help="MPSParams field on top of the defaults")
@@ -379,9 +462,9 @@ def main(argv: list[str] | None = None) -> int:
         s.add_argument("--resolution", type=int, default=20, help="h/l0 (still water) or a/l0 (probe)")
         s.add_argument("--device", default=None)
         s.add_argument("--json", default=None, help="write the results here")
+        s.add_argument("--png", default=None, help="plot of the results")
         if name == "probe":
             s.add_argument("--end-time", type=float, default=1.0, help="[s]")
-            s.add_argument("--png", default=None, help="plot of the probe histories")
             s.add_argument("--csv-prefix", default=None, help="write PREFIX<variant>.csv per history")
     args = parser.parse_args(argv)
     import warp as wp
@@ -389,7 +472,7 @@ def main(argv: list[str] | None = None) -> int:
     wp.config.log_level = wp.LOG_WARNING
     if args.variants is None and not args.set:
         args.variants = ["default"]
-    return _still_water(args) if args.command == "still-water" else _probe(args)
+    return {"still-water": _still_water, "probe": _probe, "front": _front}[args.command](args)
 
 
 if __name__ == "__main__":
