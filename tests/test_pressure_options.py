@@ -331,3 +331,55 @@ def test_best_combination_meets_the_still_water_target():
     assert r.diverged is None, r.diverged
     assert r.scatter < 0.05, r.scatter
     assert abs(r.bottom_ratio - 1.0) < 0.02, r.bottom_ratio
+
+
+# Options on, alone and combined, that hold the dam break at a/l0 = 20 (docs/pressure_noise.md, "No regressions";
+# hs, ecs and mixed with the default r_e = 4.0 l0 Laplacian, and the scheme without the minimum-pressure gradient,
+# diverge in still water or in the dam break and are reported there, not offered).
+STABLE_VARIANTS = [
+    "best",
+    "hl",
+    "cmps",
+    "cmps_symmetric",
+    "shifting",
+    "hs_re2.1",
+    "ecs_re2.1",
+    "mixed_re2.1",
+    "all_on",
+    "all_on_symmetric",
+]
+
+
+@pytest.mark.parametrize("variant", STABLE_VARIANTS)
+def test_dam_break_coarse_with_options_conserves_and_runs_ahead(variant):
+    # tests/test_validation.py's coarse case (a/l0 = 10, T <= 3.2) with the option(s) on: every fluid particle kept
+    # and inside, interior n within 2 % of n0, front RMS below 0.5 and past Z = 3 at T = 3.
+    from pathlib import Path
+
+    from warp_mps.pressure_noise import VARIANTS
+    from warp_mps.validation import run_dam_break
+
+    assets = str(Path(__file__).resolve().parent.parent / "assets")
+    r = run_dam_break(10, device="cpu", params=MPSParams(**VARIANTS[variant]), assets=assets)
+    assert r.fluid_count[0] == r.fluid_count[1] == 200
+    assert r.outside == 0
+    assert r.max_n_deviation < 0.02, r.max_n_deviation
+    assert r.front["rms"] < 0.5, r.front
+    assert np.interp(3.0, r.T, r.Z) > 3.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", STABLE_VARIANTS)
+def test_dam_break_front_with_options_against_martin_moyce(variant):
+    # The core issue's bound at a/l0 = 20 (front RMS <= 0.30 over T <= 3) with the option(s) on.
+    from pathlib import Path
+
+    from warp_mps.pressure_noise import VARIANTS
+    from warp_mps.validation import run_dam_break
+
+    assets = str(Path(__file__).resolve().parent.parent / "assets")
+    r = run_dam_break(20, device="cpu", params=MPSParams(**VARIANTS[variant]), assets=assets)
+    assert r.front["rms"] <= 0.30, r.front
+    assert r.fluid_count[0] == r.fluid_count[1]
+    assert r.outside == 0
+    assert r.max_n_deviation < 0.02

@@ -54,7 +54,26 @@ VARIANTS: dict[str, dict] = {
     "ecs_re2.1": {"pressure_source": "ecs", "radius_laplacian": 2.1},
     "mixed_re2.1": {"pressure_source": "mixed", "radius_laplacian": 2.1},
     "re2.1": {"radius_laplacian": 2.1},
-    "best": {"higher_order_laplacian": True, "particle_shifting": 0.03},
+    "hl_shifting": {"higher_order_laplacian": True, "particle_shifting": 0.03},
+    "hl_shifting_re2.1": {"higher_order_laplacian": True, "particle_shifting": 0.03, "radius_laplacian": 2.1},
+    # Khayyer & Gotoh's full set (CMPS-HS-HL-ECS) with shifting, and the same with the symmetric gradient
+    "all_on": {
+        "pressure_source": "ecs",
+        "radius_laplacian": 2.1,
+        "higher_order_laplacian": True,
+        "cmps_gradient": True,
+        "particle_shifting": 0.03,
+    },
+    "all_on_symmetric": {
+        "pressure_source": "ecs",
+        "radius_laplacian": 2.1,
+        "higher_order_laplacian": True,
+        "cmps_gradient": True,
+        "minimum_pressure_gradient": False,
+        "particle_shifting": 0.03,
+    },
+    # the best still-water combination measured (docs/pressure_noise.md)
+    "best": {"particle_shifting": 0.03, "radius_laplacian": 2.1},
 }
 
 
@@ -141,14 +160,20 @@ class WallProbe:
     """rho g (wall_depth - probe centre), interpolated to the step times [Pa]"""
     impact_time: float = math.nan
     """first step with the probe above 0.05 rho g a [s]"""
+    window: float = 0.0
+    """the smoothness figures cover [impact_time, impact_time + window] [s]"""
+    window_complete: bool = False
+    """False where the run stopped before the window's end"""
     spikes: int = 0
-    """excursions of the probe above quasi_static + spike_threshold after the impact (count_spikes)"""
+    """excursions of the probe above quasi_static + spike_threshold in the window (count_spikes)"""
     spike_threshold: float = 0.0
     """[Pa]"""
     noise_rms: float = math.nan
-    """RMS of the probe minus its running median (5 ms) after the impact, over rho g a"""
+    """RMS of the probe minus its running median (5 ms) in the window, over rho g a"""
+    smooth: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    """the probe's running median over 5 ms [Pa]"""
     peak: float = math.nan
-    """largest probe pressure over rho g a"""
+    """largest probe pressure in the window, over rho g a"""
     fluid_count: tuple[int, int] = (0, 0)
     outside: int = 0
     max_n_deviation: float = 0.0
@@ -175,7 +200,8 @@ def measure_wall_probe(
     *,
     variant: str = "",
     resolution: int = 20,
-    end_time: float = 1.0,
+    end_time: float = 0.7,
+    window: float = 0.4,
     device: str | None = None,
     probe_height_ratio: float = 0.2,
     spike_threshold_ratio: float = 0.5,
@@ -185,7 +211,9 @@ def measure_wall_probe(
     The probe is the mean pressure of the solved wall layer of the downstream wall with 0 < y < probe_height_ratio
     a (a patch of 4 wall particles at a/l0 = 20), read after every step. Its quasi-static reference is the
     hydrostatic pressure rho g (eta - y_c) of the water height eta at the wall (frames every 2.5 ms) at the patch
-    centre y_c; a spike is an excursion above it by more than spike_threshold_ratio rho g a after the impact.
+    centre y_c; a spike is an excursion above it by more than spike_threshold_ratio rho g a. The figures of
+    smoothness cover `window` [s] from the impact (the first step with the probe above 0.05 rho g a), so runs of
+    different lengths compare; the default end time leaves the window complete (impact at t = 0.26-0.27 s).
     """
     from .run import simulate
     from .scenes import build_scene
@@ -234,16 +262,18 @@ def measure_wall_probe(
     out.t, out.pressure, out.frame_t, out.wall_depth = t, pr, ft, eta
     y_c = 0.5 * height
     out.quasi_static = p.density * p.gravity * np.maximum(np.interp(t, ft, eta) - y_c, 0.0)
-    out.peak = float(pr.max() / rho_g_a)
     hit = np.flatnonzero(pr > 0.05 * rho_g_a)
     out.spike_threshold = spike_threshold_ratio * rho_g_a
+    out.window = window
+    dt_med = float(np.median(np.diff(t))) if len(t) > 1 else 1e-3
+    out.smooth = _running_median(pr, max(3, int(round(5e-3 / dt_med))))
     if len(hit):
-        k = hit[0]
-        out.impact_time = float(t[k])
-        out.spikes = count_spikes(pr[k:] - out.quasi_static[k:], out.spike_threshold)
-        dt_med = float(np.median(np.diff(t))) if len(t) > 1 else 1e-3
-        smooth = _running_median(pr, max(3, int(round(5e-3 / dt_med))))
-        out.noise_rms = float(np.sqrt(np.mean((pr[k:] - smooth[k:]) ** 2)) / rho_g_a)
+        out.impact_time = float(t[hit[0]])
+        w = (t >= out.impact_time) & (t <= out.impact_time + window)
+        out.window_complete = bool(t[-1] >= out.impact_time + window)
+        out.peak = float(pr[w].max() / rho_g_a)
+        out.spikes = count_spikes(pr[w] - out.quasi_static[w], out.spike_threshold)
+        out.noise_rms = float(np.sqrt(np.mean((pr[w] - out.smooth[w]) ** 2)) / rho_g_a)
     snap = solver.snapshot()
     fluid_x = snap["positions"][scene.kinds == 0]
     out.outside = int(np.sum(np.any((fluid_x < scene.domain_lower) | (fluid_x > scene.domain_upper), axis=1)))
@@ -337,10 +367,17 @@ def _probe(args) -> int:
     results = []
     for name, changes in _selected(args):
         r = measure_wall_probe(
-            changes, variant=name, resolution=args.resolution, end_time=args.end_time, device=args.device
+            changes,
+            variant=name,
+            resolution=args.resolution,
+            end_time=args.end_time,
+            window=args.window,
+            device=args.device,
         )
         results.append(r)
         state = f"diverged: {r.diverged}" if r.diverged else ""
+        if not r.window_complete:
+            state = "(window incomplete) " + state
         print(
             f"{name:<24} peak {r.peak:6.2f} rho g a, spikes {r.spikes:3d} (> {r.spike_threshold:.0f} Pa over "
             f"quasi-static), noise RMS {r.noise_rms:.3f} rho g a, fluid "
@@ -352,7 +389,7 @@ def _probe(args) -> int:
         rows = []
         for r in results:
             d = asdict(r)
-            for key in ("t", "pressure", "frame_t", "wall_depth", "quasi_static"):
+            for key in ("t", "pressure", "frame_t", "wall_depth", "quasi_static", "smooth"):
                 d.pop(key)
             rows.append(d)
         with open(args.json, "w") as f:
@@ -361,9 +398,9 @@ def _probe(args) -> int:
         for r in results:
             np.savetxt(
                 f"{args.csv_prefix}{r.variant}.csv",
-                np.c_[r.t, r.pressure, r.quasi_static],
+                np.c_[r.t, r.pressure, r.smooth, r.quasi_static],
                 delimiter=",",
-                header="t [s],probe pressure [Pa],quasi-static rho g (eta - y_c) [Pa]",
+                header="t [s],probe pressure [Pa],running median 5 ms [Pa],quasi-static rho g (eta - y_c) [Pa]",
                 comments="",
             )
     if args.png:
@@ -428,12 +465,19 @@ def _plot_probe(results: list[WallProbe], path: str) -> None:
         scale = p.density * p.gravity * a
         tau = math.sqrt(p.gravity / a)
         ax.plot(r.t * tau, r.pressure / scale, lw=0.6, label=f"probe ({r.probe_particles} wall particles, y < 0.2 a)")
+        ax.plot(r.t * tau, r.smooth / scale, color="tab:orange", lw=1.2, label="running median, 5 ms")
         ax.plot(r.t * tau, r.quasi_static / scale, "k--", lw=1.0, label="quasi-static rho g (eta_wall - y_c)")
+        if math.isfinite(r.impact_time):
+            for edge in (r.impact_time, r.impact_time + r.window):
+                ax.axvline(edge * tau, color="0.6", lw=0.6)
         ax.plot(
             r.t * tau, (r.quasi_static + r.spike_threshold) / scale, ":", color="0.5", lw=0.8, label="spike threshold"
         )
         ax.set_ylabel("p / (rho g a)")
-        ax.set_title(f"{r.variant}: {r.spikes} spikes, noise RMS {r.noise_rms:.3f} rho g a, peak {r.peak:.2f}")
+        ax.set_title(
+            f"{r.variant}: {r.spikes} spikes in the {r.window:g} s window, noise RMS {r.noise_rms:.3f} rho g a, "
+            f"peak {r.peak:.2f} rho g a"
+        )
         ax.legend(loc="upper right", fontsize=8)
         ax.grid(alpha=0.3)
     axes[-1, 0].set_xlabel("t sqrt(g / a)")
@@ -464,7 +508,8 @@ def main(argv: list[str] | None = None) -> int:
         s.add_argument("--json", default=None, help="write the results here")
         s.add_argument("--png", default=None, help="plot of the results")
         if name == "probe":
-            s.add_argument("--end-time", type=float, default=1.0, help="[s]")
+            s.add_argument("--end-time", type=float, default=0.7, help="[s]")
+            s.add_argument("--window", type=float, default=0.4, help="smoothness window after the impact [s]")
             s.add_argument("--csv-prefix", default=None, help="write PREFIX<variant>.csv per history")
     args = parser.parse_args(argv)
     import warp as wp
