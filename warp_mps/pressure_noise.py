@@ -73,6 +73,7 @@ VARIANTS: dict[str, dict] = {
         "particle_shifting": 0.03,
     },
     # the best still-water combination measured (docs/pressure_noise.md)
+    "shifting_re2.1": {"particle_shifting": 0.03, "radius_laplacian": 2.1},
     "best": {"particle_shifting": 0.03, "radius_laplacian": 2.1},
 }
 
@@ -452,13 +453,45 @@ def _front(args) -> int:
     return 0
 
 
+def _ensemble(args) -> int:
+    """Each variant at Courant numbers C0 (1 - 0.01 k), k < members: the runs are chaotic after the impact, so
+    one run's spike count is one sample; the spread over the members is its scatter."""
+    rows = []
+    for name, changes in _selected(args):
+        c0 = changes.get("courant", MPSParams().courant)
+        members = []
+        for k in range(args.members):
+            member = dict(changes, courant=c0 * (1.0 - 0.01 * k))
+            r = measure_wall_probe(member, variant=name, resolution=args.resolution, end_time=args.end_time,
+                                   window=args.window, device=args.device)  # fmt: skip
+            members.append({"courant": member["courant"], "spikes": r.spikes, "noise_rms": r.noise_rms,
+                            "peak": r.peak, "window_complete": r.window_complete, "diverged": r.diverged})  # fmt: skip
+        done = [m for m in members if m["window_complete"]]
+        row = {"variant": name, "changes": changes, "members": members}
+        for key in ("spikes", "noise_rms", "peak"):
+            values = np.array([m[key] for m in done], dtype=float)
+            row[key] = [float(values.mean()), float(values.std(ddof=1))] if len(values) > 1 else [math.nan, math.nan]
+        rows.append(row)
+        print(
+            f"{name:<24} spikes {row['spikes'][0]:6.1f} +- {row['spikes'][1]:5.1f}, noise RMS "
+            f"{row['noise_rms'][0]:.2f} +- {row['noise_rms'][1]:.2f} rho g a, peak {row['peak'][0]:.1f} +- "
+            f"{row['peak'][1]:.1f} rho g a "
+            f"({len(done)} of {len(members)} members complete)",
+            file=sys.stderr,
+        )
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(rows, f, indent=1)
+    return 0
+
+
 def _plot_probe(results: list[WallProbe], path: str) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(results), 1, figsize=(10, 3.0 * len(results)), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(len(results), 1, figsize=(10, 3.0 * len(results)), sharex=True, sharey=True, squeeze=False)
     p = MPSParams()
     for ax, r in zip(axes[:, 0], results, strict=True):
         a = 0.146
@@ -497,6 +530,7 @@ def main(argv: list[str] | None = None) -> int:
         ("still-water", "still-water scatter"),
         ("probe", "dam-break wall-pressure probe"),
         ("front", "dam-break front against Martin & Moyce, conservation"),
+        ("ensemble", "wall probe over Courant-perturbed members"),
     )
     for name, help_text in commands:
         s = sub.add_parser(name, help=help_text, formatter_class=argparse.ArgumentDefaultsHelpFormatter)
@@ -507,7 +541,9 @@ def main(argv: list[str] | None = None) -> int:
         s.add_argument("--device", default=None)
         s.add_argument("--json", default=None, help="write the results here")
         s.add_argument("--png", default=None, help="plot of the results")
-        if name == "probe":
+        if name == "ensemble":
+            s.add_argument("--members", type=int, default=5)
+        if name in ("probe", "ensemble"):
             s.add_argument("--end-time", type=float, default=0.7, help="[s]")
             s.add_argument("--window", type=float, default=0.4, help="smoothness window after the impact [s]")
             s.add_argument("--csv-prefix", default=None, help="write PREFIX<variant>.csv per history")
@@ -517,7 +553,8 @@ def main(argv: list[str] | None = None) -> int:
     wp.config.log_level = wp.LOG_WARNING
     if args.variants is None and not args.set:
         args.variants = ["default"]
-    return {"still-water": _still_water, "probe": _probe, "front": _front}[args.command](args)
+    commands = {"still-water": _still_water, "probe": _probe, "front": _front, "ensemble": _ensemble}
+    return commands[args.command](args)
 
 
 if __name__ == "__main__":
