@@ -114,15 +114,26 @@ def measure_still_water(
     device: str | None = None,
     settle_time: float = 1.0,
     average_time: float = 1.0,
+    dim: int = 2,
+    width: float = 0.2,
+    depth: float = 0.2,
 ) -> StillWaterNoise:
-    """Settle the still_water tank (h = 0.2 m, h/l0 = resolution) with MPSParams(**changes), then measure."""
+    """Settle the still_water tank (water `depth` [m] deep, `width` [m] wide, h/l0 = resolution) with
+    MPSParams(**changes), then measure."""
     from .solver import SimulationDiverged
     from .validation import run_still_water
 
     out = StillWaterNoise(variant or _name(changes), dict(changes), resolution)
     try:
         r = run_still_water(
-            resolution, device=device, settle_time=settle_time, average_time=average_time, params=MPSParams(**changes)
+            resolution,
+            device=device,
+            settle_time=settle_time,
+            average_time=average_time,
+            params=MPSParams(**changes),
+            dim=dim,
+            width=width,
+            depth=depth,
         )
     except SimulationDiverged as e:
         out.diverged = str(e)
@@ -314,7 +325,10 @@ def _still_water(args) -> int:
         file=sys.stderr,
     )
     for name, changes in _selected(args):
-        r = measure_still_water(changes, variant=name, resolution=args.resolution, device=args.device)
+        kw = {}
+        if args.dim == 3:  # tests/test_validation.py's 3D tank: 0.1 m cube of water, 0.5 s + 0.5 s
+            kw = {"dim": 3, "width": 0.1, "depth": 0.1, "settle_time": 0.5, "average_time": 0.5}
+        r = measure_still_water(changes, variant=name, resolution=args.resolution, device=args.device, **kw)
         rows.append(asdict(r))
         if r.diverged:
             print(f"{name:<24} diverged: {r.diverged}", file=sys.stderr)
@@ -541,6 +555,8 @@ def main(argv: list[str] | None = None) -> int:
         s.add_argument("--device", default=None)
         s.add_argument("--json", default=None, help="write the results here")
         s.add_argument("--png", default=None, help="plot of the results")
+        if name == "still-water":
+            s.add_argument("--dim", type=int, default=2, choices=(2, 3), help="3: a 0.1 m cube of water, 0.5 s + 0.5 s")
         if name == "ensemble":
             s.add_argument("--members", type=int, default=5)
         if name in ("probe", "ensemble"):
