@@ -97,6 +97,14 @@ def test_higher_order_laplacian_of_quadratic_is_exact(device, lattice, neighbor_
             assert abs(row - exact) <= tol, f"particle {i}: -<lap phi> = {row!r}, exact {exact}, bound {tol:.3g}"
 
 
+def test_higher_order_laplacian_is_refused_in_3d():
+    # d^2w/dr^2 + (d - 1)/r dw/dr = (3 - d) r_e / r^3 for w = r_e / r - 1: nothing left in 3D.
+    from warp_mps import ParameterError
+
+    with pytest.raises(ParameterError, match="higher_order_laplacian = True: 2D only"):
+        MPSParams(dim=3, higher_order_laplacian=True)
+
+
 def test_higher_order_laplacian_constant_replaces_a_low_published_normalisation():
     # The published 1/n0 gives <lap |x|^2> = sum(r_e/|v|) / n0 = 2.835 at r_e = 2.1 l0 in 2D, not 4: n0 =
     # sum(r_e/|v| - 1) = sum(r_e/|v|) - K with K = 12 neighbours. C restores 2d.

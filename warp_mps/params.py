@@ -153,24 +153,22 @@ class MPSParams:
         _check_range("neighbor_skin", self.neighbor_skin, 0.0, 5.0)
         _check_range("neighbor_capacity_factor", self.neighbor_capacity_factor, 1.0, 10.0)
         _check_range("max_speed", self.max_speed, 0.0, None, open_lo=True)
+        # issue 8: quiet pressure options
+        for name in ("higher_order_laplacian", "cmps_gradient"):
+            if not isinstance(getattr(self, name), bool):
+                raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")
         if self.pressure_source not in PRESSURE_SOURCES:
             raise ParameterError(
                 f"pressure_source = {self.pressure_source!r}: allowed values are {', '.join(PRESSURE_SOURCES)}"
             )
         _check_range("mixed_source_weight", self.mixed_source_weight, 0.0, 1.0)
         _check_range("particle_shifting", self.particle_shifting, 0.0, 10.0)
-        if self.higher_order_laplacian is True and self.dim != 2:
+        if self.higher_order_laplacian and self.dim != 2:
             raise ParameterError(
-                f"higher_order_laplacian = True: 2D only (its weight r_e / r^3 is harmonic in 3D), dim = {self.dim}"
+                f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "
+                f"vanishes), dim = {self.dim}"
             )
-        for name in (
-            "cg_fail_on_cap",
-            "minimum_pressure_gradient",
-            "clamp_negative_pressure",
-            "collision",
-            "higher_order_laplacian",
-            "cmps_gradient",
-        ):
+        for name in ("cg_fail_on_cap", "minimum_pressure_gradient", "clamp_negative_pressure", "collision"):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")
         for name in ("cg_max_iterations", "cg_check_every"):
