@@ -391,3 +391,20 @@ def test_dam_break_front_with_options_against_martin_moyce(variant):
     assert r.fluid_count[0] == r.fluid_count[1]
     assert r.outside == 0
     assert r.max_n_deviation < 0.02
+
+
+def test_pressure_noise_cli_writes_the_measurement(tmp_path):
+    # The measuring tool end to end (docs/pressure_noise.md's commands): a coarse run with an option set by --set.
+    import json
+    import subprocess
+    import sys
+
+    out = tmp_path / "sw.json"
+    cmd = [sys.executable, "-m", "warp_mps.pressure_noise", "still-water", "--resolution", "10", "--set",
+           "particle_shifting=0.03", "--name", "shift", "--json", str(out)]  # fmt: skip
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    (row,) = json.loads(out.read_text())
+    assert row["variant"] == "shift" and row["changes"] == {"particle_shifting": 0.03}
+    assert row["diverged"] is None
+    assert 0.0 < row["scatter"] < 0.5 and abs(row["bottom_ratio"] - 1.0) < 0.10, row

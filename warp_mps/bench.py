@@ -127,6 +127,8 @@ def benchmark_state(
     }
     if p.collision:
         stages["collision"] = lambda: s._apply_collisions(dt)
+    if p.particle_shifting > 0.0:
+        stages["particle shifting"] = s._shift_particles  # issue 8 (the other options time as their stage)
     rows_out = {}
     for name, fn in stages.items():
         fn()  # warm
