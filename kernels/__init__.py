@@ -35,6 +35,7 @@ from .pressure_options import (
     apply_pressure_gradient_cmps,
     assemble_pressure_system_quiet,
     compute_minimum_pressure,
+    compute_number_density_and_rate,
     compute_particle_shift,
 )
 from .wall_motion import WavemakerConstants, apply_wall_motion
@@ -61,6 +62,7 @@ __all__ = [
     "compute_beta",
     "compute_minimum_pressure",
     "compute_number_density",
+    "compute_number_density_and_rate",
     "compute_particle_shift",
     "count_dirichlet_rows",
     "detect_free_surface",

@@ -9,8 +9,9 @@ Notation: r_ij = r_j - r_i, u_ij = u_j - u_i, r = |r_ij|; the matrix rows are th
       lap P_i = -rho / (n0 dt) (Dn/Dt)_i,   Dn_i/Dt = sum_j dw_ij/dt = -sum_j r_e / r^3 (r_ij . u_ij)
   (the time derivative of eq. 5 with w = r_e / r - 1; approaching particles give Dn/Dt > 0, a pressure peak).
 * Error-compensating source, ECS (Khayyer & Gotoh 2011, J. Comput. Phys. 230):
-      b_i = rho / (n0 dt) [ Dn/Dt + |(n - n0)/n0| Dn/Dt + |dt Dn/Dt / n0| (n - n0) / dt ],
-  the dynamic coefficients of their EC terms; n and Dn/Dt here both at the predicted state (r*, u*).
+      b_i = rho / (n0 dt) [ (Dn/Dt)* + |(n^k - n0)/n0| (Dn/Dt)^k + |dt (Dn/Dt)^k / n0| (n^k - n0) / dt ],
+  HS at the predicted state (r*, u*) plus their error-compensating terms with dynamic coefficients, n^k and
+  (Dn/Dt)^k at the start of the step (r^n, u^n; compute_number_density_and_rate).
 * Mixed source (Tanaka & Masunaga 2010, J. Comput. Phys. 229):
       lap P_i = rho / dt <div u*>_i - gamma rho / dt^2 (n*_i - n0) / n0,
   <div u*> by eq. 7's model (r_e and n0 of the gradient), gamma = mixed_source_weight.
@@ -73,6 +74,31 @@ def number_density_rate_pair(r_ij: wp.vec3, u_ij: wp.vec3, re: float):
 
 
 @wp.kernel
+def compute_number_density_and_rate(
+    c: MPSConstants,
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    number_density: wp.array[float],
+    rate: wp.array[float],
+):
+    """n^k (eq. 5) and (Dn/Dt)^k (Khayyer & Gotoh 2009) at the start of the step, for the ECS terms."""
+    i = wp.tid()
+    xi = positions[i]
+    vi = velocities[i]
+    n = float(0.0)
+    d = float(0.0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[i, k]
+        r_ij = positions[j] - xi
+        n += weight(wp.length(r_ij), c.radius_number_density)
+        d += number_density_rate_pair(r_ij, velocities[j] - vi, c.radius_number_density)
+    number_density[i] = n
+    rate[i] = d
+
+
+@wp.kernel
 def assemble_pressure_system_quiet(
     c: MPSConstants,
     q: QuietPressureConstants,
@@ -81,6 +107,8 @@ def assemble_pressure_system_quiet(
     kinds: wp.array[wp.int8],
     free_surface: wp.array[wp.uint8],
     number_density: wp.array[float],
+    previous_density: wp.array[float],
+    previous_rate: wp.array[float],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
     dt: float,
@@ -92,7 +120,8 @@ def assemble_pressure_system_quiet(
     rhs: wp.array[float],
 ):
     """Row i of the Poisson equation with the chosen Laplacian (eq. 8 or HL) and source (eq. 10, HS, ECS or
-    mixed; module docstring); rows that are not unknowns as in kernels.pressure.assemble_pressure_system."""
+    mixed; module docstring); rows that are not unknowns as in kernels.pressure.assemble_pressure_system.
+    previous_density and previous_rate (n^k, (Dn/Dt)^k) are read by ECS only."""
     i = wp.tid()
     if not is_unknown(kinds[i], free_surface[i]):
         matrix_counts[i] = 0
@@ -141,7 +170,9 @@ def assemble_pressure_system_quiet(
     if q.source == SOURCE_HS:
         b = c.density / (n0 * dt) * rate
     elif q.source == SOURCE_ECS:
-        b = c.density / (n0 * dt) * (rate * (1.0 + wp.abs(deviation)) + wp.abs(dt * rate / n0) * n0 * deviation / dt)
+        dev_k = (previous_density[i] - n0) / n0
+        rate_k = previous_rate[i]
+        b = c.density / (n0 * dt) * (rate + wp.abs(dev_k) * rate_k + wp.abs(dt * rate_k / n0) * n0 * dev_k / dt)
     elif q.source == SOURCE_MIXED:
         div = div * (float(c.dim) / c.n0_gradient)
         b = -c.density / dt * div + q.mixed_weight * c.density * inv_dt2 * deviation

@@ -44,8 +44,15 @@ def lattice_setup(lattice, neighbor_list, dim, re_ratio, device, count=None):
 
 
 def assemble(device, c, q, points, velocities, number_density, neighbors, counts):
-    """Run assemble_pressure_system_quiet on all-fluid, no-surface rows; return host (cols, counts, off, diag, rhs)."""
+    """Run assemble_pressure_system_quiet on all-fluid, no-surface rows, with n^k and (Dn/Dt)^k of the same state
+    (r^n = r*: no explicit stage in between); return host (cols, counts, off, diag, rhs)."""
     n = len(points)
+    x = wp.array(points.astype(np.float32), dtype=wp.vec3, device=device)
+    u = wp.array(velocities.astype(np.float32), dtype=wp.vec3, device=device)
+    density_k = wp.zeros(n, dtype=float, device=device)
+    rate_k = wp.zeros(n, dtype=float, device=device)
+    wp.launch(kernels.compute_number_density_and_rate, dim=n, inputs=[c, x, u, neighbors, counts],
+              outputs=[density_k, rate_k], device=device)  # fmt: skip
     slots = neighbors.shape[1]
     outs = [
         wp.zeros((n, slots), dtype=wp.int32, device=device),
@@ -61,11 +68,13 @@ def assemble(device, c, q, points, velocities, number_density, neighbors, counts
         inputs=[
             c,
             q,
-            wp.array(points.astype(np.float32), dtype=wp.vec3, device=device),
-            wp.array(velocities.astype(np.float32), dtype=wp.vec3, device=device),
+            x,
+            u,
             wp.zeros(n, dtype=wp.int8, device=device),
             wp.zeros(n, dtype=wp.uint8, device=device),
             wp.array(number_density.astype(np.float32), dtype=float, device=device),
+            density_k,
+            rate_k,
             neighbors,
             counts,
             DT,
@@ -115,11 +124,13 @@ def test_higher_order_laplacian_constant_replaces_a_low_published_normalisation(
     np.testing.assert_allclose(total / n0, 2.8349, atol=1e-4)
 
 
-def expansion_case(device, lattice, neighbor_list, source, deviation=0.0, **changes):
-    """Uniform expansion u = eps x with n = n0 (1 + deviation): returns (rhs, interior, sum r_e/|v|, c)."""
+def expansion_case(device, lattice, neighbor_list, source, deviation=0.0, stretch=1.0, eps=0.5, **changes):
+    """Uniform expansion u = eps x [eps in 1/s, dyadic: u exact in float32] of the lattice stretched by `stretch`,
+    with n* = n0 (1 + deviation) given: returns (rhs, interior, eps, sum r_e/|v| over the unstretched r_e = 2.1 l0
+    shell, c)."""
     _, c, q = constants(2, pressure_source=source, **changes)
     points, neighbors, counts, interior = lattice_setup(lattice, neighbor_list, 2, 4.0, device)
-    eps = 0.5  # [1/s], dyadic: u exact in float32
+    points = points * stretch
     u = eps * points
     n = len(points)
     _, _, _, _, rhs = assemble(device, c, q, points, u, np.full(n, c.n0_number_density * (1.0 + deviation)),
@@ -138,12 +149,20 @@ def test_hs_source_of_a_uniform_expansion(device, lattice, neighbor_list):
 
 
 def test_ecs_source_adds_the_error_compensating_terms(device, lattice, neighbor_list):
-    # Khayyer & Gotoh 2011 with n = n0 (1 + delta): b = rho/(n0 dt) [R (1 + |delta|) + |dt R / n0| n0 delta / dt].
-    delta = 0.015625
-    rhs, interior, eps, s, c = expansion_case(device, lattice, neighbor_list, "ecs", delta)
+    # Khayyer & Gotoh 2011: b = rho/(n0 dt) [R* + |delta_k| R_k + |dt R_k / n0| n0 delta_k / dt]. On the lattice
+    # stretched by s (r_ij = s v) moving as u = eps x: n^k = sum r_e/(s|v|) - K, so delta_k = (n^k - n0)/n0 exactly,
+    # and R = -eps sum r_e/(s|v|) at both states (here r^n = r*). The neighbour list was built unstretched; the
+    # stretched shell keeps its K = 12 members (2 s l0 < 2.1 l0). Compressed (delta_k > 0) and still compressing
+    # (R > 0), both EC terms add: b = rho/(n0 dt) R (1 + 2 delta_k), 3 % above HS's.
+    stretch = 1.0 - 2.0**-6
+    rhs, interior, eps, s, c = expansion_case(device, lattice, neighbor_list, "ecs", stretch=stretch, eps=-0.5)
     n0 = c.n0_number_density
-    rate = -eps * s
-    exact = RHO / (n0 * DT) * (rate * (1 + abs(delta)) + abs(DT * rate / n0) * n0 * delta / DT)
+    count = lattice_sums(2, 2.1)[0]
+    n_k = s / stretch - count
+    delta = (n_k - n0) / n0
+    rate = -eps * s / stretch
+    exact = RHO / (n0 * DT) * (rate + abs(delta) * rate + abs(DT * rate / n0) * n0 * delta / DT)
+    assert delta > 0.01 and rate > 0.0  # the EC terms are 2 delta_k = 3 % of b here, 400x the tolerance
     np.testing.assert_allclose(rhs[interior], exact, rtol=40 * U32 * 30)
 
 

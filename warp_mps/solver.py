@@ -105,6 +105,9 @@ class MPSSolver:
             self._minimum_pressure = wp.zeros(n, dtype=float, device=d)
         if params.particle_shifting > 0.0:
             self._shift = wp.zeros_like(self.positions)
+        if params.pressure_source == "ecs":  # n^k, (Dn/Dt)^k of the error-compensating terms
+            self._density_k = wp.zeros(n, dtype=float, device=d)
+            self._rate_k = wp.zeros(n, dtype=float, device=d)
 
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
@@ -380,6 +383,17 @@ class MPSSolver:
 
     def _assemble_pressure_quiet(self, dt: float) -> None:
         """Eq. 10 with another source and/or the higher-order Laplacian (kernels.pressure_options)."""
+        density_k, rate_k = self.number_density, self.number_density  # read by ECS only
+        if self.params.pressure_source == "ecs":
+            # positions and velocities still hold r^n, u^n here (the correction writes them)
+            density_k, rate_k = self._density_k, self._rate_k
+            wp.launch(
+                K.compute_number_density_and_rate,
+                dim=self.particle_count,
+                inputs=[self.constants, self.positions, self.velocities, self.neighbors, self.neighbor_counts],
+                outputs=[density_k, rate_k],
+                device=self.device,
+            )
         wp.launch(
             K.assemble_pressure_system_quiet,
             dim=self.particle_count,
@@ -391,6 +405,8 @@ class MPSSolver:
                 self.kinds,
                 self.free_surface,
                 self.number_density,
+                density_k,
+                rate_k,
                 self.neighbors,
                 self.neighbor_counts,
                 dt,
