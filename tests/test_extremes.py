@@ -205,6 +205,12 @@ BAD_PARAMS = {
     "mafl_interpolation_radius": (1.0, "mafl_interpolation_radius = 1.0: allowed range is [1.5, 3]"),
     "no_slip_wall": ("free", "no_slip_wall = 'free': allowed values are mirror, linear"),
     "relocation_fraction": (1.5, "relocation_fraction = 1.5: allowed range is [0, 1]"),
+    # issue 8: quiet pressure options
+    "pressure_source": ("sph", "pressure_source = 'sph': allowed values are density, hs, ecs, mixed"),
+    "mixed_source_weight": (-0.1, "mixed_source_weight = -0.1: allowed range is [0, 1]"),
+    "higher_order_laplacian": (1, "higher_order_laplacian = 1: allowed values are True, False"),
+    "cmps_gradient": ("yes", "cmps_gradient = 'yes': allowed values are True, False"),
+    "particle_shifting": (11.0, "particle_shifting = 11.0: allowed range is [0, 10]"),
 }
 
 

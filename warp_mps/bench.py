@@ -157,6 +157,8 @@ def benchmark_state(
     }
     if p.collision:
         stages["collision"] = lambda: s._apply_collisions(dt)
+    if p.particle_shifting > 0.0:
+        stages["particle shifting"] = s._shift_particles  # issue 8 (the other options time as their stage)
     stages["stages before the solve, launched"] = s._stages_before_solve
     if s._stage_graphs is not None:
         stages["stages before the solve, one graph"] = lambda: s._run_stages("before the solve", s._stages_before_solve)

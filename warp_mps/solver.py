@@ -13,6 +13,7 @@ from . import kernels as K
 from .checks import validate_run, viscous_time_step_limit
 from .params import LatticeConstants, MPSParams, lattice_constants
 from .pcg import JacobiPCG
+from .pressure_options import make_quiet_constants, quiet_assembly
 from .scenes import Scene
 
 __all__ = ["MPSSolver", "StepStats", "SimulationDiverged"]
@@ -130,6 +131,18 @@ class MPSSolver:
         self._time_step = wp.zeros(2, dtype=float, device=d)
         self._time_step_host = wp.zeros(2, dtype=float, device="cpu", pinned=d.is_cuda)
         self._stage_graphs: dict[str, object] | None = {} if params.stage_graphs else None
+        # Quiet-pressure options (issue 8): constants and arrays only for the options that are on.
+        self._quiet_assembly = quiet_assembly(params)
+        self._quiet = None
+        if self._quiet_assembly or params.cmps_gradient or params.particle_shifting > 0.0:
+            self._quiet = make_quiet_constants(params, self.lattice)
+        if params.cmps_gradient:
+            self._minimum_pressure = wp.zeros(n, dtype=float, device=d)
+        if params.particle_shifting > 0.0:
+            self._shift = wp.zeros_like(self.positions)
+        if params.pressure_source == "ecs":  # n^k, (Dn/Dt)^k of the error-compensating terms
+            self._density_k = wp.zeros(n, dtype=float, device=d)
+            self._rate_k = wp.zeros(n, dtype=float, device=d)
 
         # Health counters: [0] non-finite values, [1] fluid outside the domain; overflow: neighbour-list overflow.
         self._max_speed = wp.zeros(1, dtype=float, device=d)
@@ -370,6 +383,8 @@ class MPSSolver:
     def _stages_after_solve(self) -> None:
         self._store_pressure()
         self._correct()  # pressure gradient (eq. 6) -> u, r at n+1
+        if self.params.particle_shifting > 0.0:
+            self._shift_particles()  # Fickian shifting (Lind et al. 2012; optional, issue 8)
         self._reduce_health()
 
     def _run_stages(self, name: str, stages) -> None:
@@ -503,6 +518,19 @@ class MPSSolver:
     def _assemble_pressure(self, dt: float | None = None) -> None:
         if dt is not None:
             self._set_time_step(dt)
+        if self._quiet_assembly:
+            self._assemble_pressure_quiet()
+        else:
+            self._assemble_pressure_paper()
+        wp.launch(
+            K.initial_pressure_guess,
+            dim=self.particle_count,
+            inputs=[self.kinds, self.free_surface, self.pressure],
+            outputs=[self.pcg.x],
+            device=self.device,
+        )
+
+    def _assemble_pressure_paper(self) -> None:
         wp.launch(
             K.assemble_pressure_system,
             dim=self.particle_count,
@@ -526,11 +554,45 @@ class MPSSolver:
             ],
             device=self.device,
         )
+
+    def _assemble_pressure_quiet(self) -> None:
+        """Eq. 10 with another source and/or the higher-order Laplacian (kernels.pressure_options)."""
+        density_k, rate_k = self.number_density, self.number_density  # read by ECS only
+        if self.params.pressure_source == "ecs":
+            # positions and velocities still hold r^n, u^n here (the correction writes them)
+            density_k, rate_k = self._density_k, self._rate_k
+            wp.launch(
+                K.compute_number_density_and_rate,
+                dim=self.particle_count,
+                inputs=[self.constants, self.positions, self.velocities, self.neighbors, self.neighbor_counts],
+                outputs=[density_k, rate_k],
+                device=self.device,
+            )
         wp.launch(
-            K.initial_pressure_guess,
+            K.assemble_pressure_system_quiet,
             dim=self.particle_count,
-            inputs=[self.kinds, self.free_surface, self.pressure],
-            outputs=[self.pcg.x],
+            inputs=[
+                self.constants,
+                self._quiet,
+                self.positions_star,
+                self.velocities_star,
+                self.kinds,
+                self.free_surface,
+                self.number_density,
+                density_k,
+                rate_k,
+                self.neighbors,
+                self.neighbor_counts,
+                self._time_step,
+            ],
+            outputs=[
+                self.matrix_columns,
+                self.matrix_counts,
+                self.off_diagonal,
+                self.diagonal,
+                self.inv_diagonal,
+                self.rhs,
+            ],
             device=self.device,
         )
 
@@ -561,6 +623,9 @@ class MPSSolver:
     def _correct(self, dt: float | None = None) -> None:
         if dt is not None:
             self._set_time_step(dt)
+        if self.params.cmps_gradient:
+            self._correct_cmps()
+            return
         wp.launch(
             K.apply_pressure_gradient,
             dim=self.particle_count,
@@ -576,6 +641,61 @@ class MPSSolver:
             ],
             outputs=[self.positions, self.velocities],
             device=self.device,
+        )
+
+    def _correct_cmps(self) -> None:
+        """The correction with the momentum-conserving CMPS gradient (Khayyer & Gotoh 2008)."""
+        wp.launch(
+            K.compute_minimum_pressure,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self.positions_star,
+                self.pressure,
+                self.kinds,
+                self.neighbors,
+                self.neighbor_counts,
+            ],
+            outputs=[self._minimum_pressure],
+            device=self.device,
+        )
+        wp.launch(
+            K.apply_pressure_gradient_cmps,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self.positions_star,
+                self.velocities_star,
+                self.pressure,
+                self._minimum_pressure,
+                self.kinds,
+                self.neighbors,
+                self.neighbor_counts,
+                self._time_step,
+            ],
+            outputs=[self.positions, self.velocities],
+            device=self.device,
+        )
+
+    def _shift_particles(self) -> None:
+        """Fickian particle shifting on the number density (Lind et al. 2012), gathered then applied."""
+        wp.launch(
+            K.compute_particle_shift,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                self._quiet,
+                self.positions,
+                self.kinds,
+                self.free_surface,
+                self.neighbors,
+                self.neighbor_counts,
+            ],
+            outputs=[self._shift],
+            device=self.device,
+        )
+        wp.launch(
+            K.apply_particle_shift, dim=self.particle_count, inputs=[self._shift, self.positions], device=self.device
         )
 
     def _relocate_and_convect(self) -> None:
