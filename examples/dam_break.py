@@ -6,12 +6,12 @@ runs along the bed, climbs the right wall and falls back (paper Fig. 7). Frames 
 """
 
 import argparse
-import time
 
 import warp as wp
 
 import warp_mps
 from warp_mps.outputs import FrameOutputs
+from warp_mps.run import play_example
 from warp_mps.scenes import build_scene
 
 
@@ -47,8 +47,6 @@ class Example:
 
 
 if __name__ == "__main__":
-    from tqdm import trange
-
     parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--device", type=str, default=None, help="Override the default Warp device.")
     parser.add_argument(
@@ -76,18 +74,4 @@ if __name__ == "__main__":
             h5_path=args.h5,
             verbose=args.verbose,
         )
-        example.render()
-        try:
-            start = time.perf_counter()
-            for _ in trange(args.num_frames, desc="dam break", unit="frame", disable=args.verbose):
-                example.step()
-                example.render()
-            wall = time.perf_counter() - start
-            s = example.solver
-            print(
-                f"{s.particle_count:,} particles ({s.scene.fluid_count:,} fluid), {s.step_index} steps to t = "
-                f"{s.time:.3g} s in {wall:.1f} s with output on {s.device}: "
-                f"{1e3 * wall / max(s.step_index, 1):.2f} ms/step"
-            )
-        finally:
-            example.close()
+        play_example(example, args.num_frames, desc="dam break", quiet=args.verbose)

@@ -7,12 +7,12 @@ to HDF5 (`--h5`).
 """
 
 import argparse
-import time
 
 import warp as wp
 
 import warp_mps
 from warp_mps.outputs import FrameOutputs
+from warp_mps.run import play_example
 from warp_mps.scenes import build_scene
 
 
@@ -55,8 +55,6 @@ class Example:
 
 
 if __name__ == "__main__":
-    from tqdm import trange
-
     parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--device", type=str, default=None, help="Override the default Warp device.")
     parser.add_argument(
@@ -90,18 +88,4 @@ if __name__ == "__main__":
             slope=args.slope,
             wavemaker=args.wavemaker,
         )
-        example.render()
-        try:
-            start = time.perf_counter()
-            for _ in trange(args.num_frames, desc="wave breaking", unit="frame", disable=args.verbose):
-                example.step()
-                example.render()
-            wall = time.perf_counter() - start
-            s = example.solver
-            print(
-                f"{s.particle_count:,} particles ({s.scene.fluid_count:,} fluid), {s.step_index} steps to t = "
-                f"{s.time:.3g} s in {wall:.1f} s with output on {s.device}: "
-                f"{1e3 * wall / max(s.step_index, 1):.2f} ms/step"
-            )
-        finally:
-            example.close()
+        play_example(example, args.num_frames, desc="wave breaking", quiet=args.verbose)

@@ -44,12 +44,13 @@ def assembled(name: str, device: str, **changes) -> MPSSolver:
     params = MPSParams(dim=dim, particle_spacing=spacing, **changes)
     solver = MPSSolver(build_scene(scene_name, params, **options), params, device=device)
     solver._build_neighbors()
-    solver._apply_explicit_forces(DT)
+    solver._set_time_step(DT)
+    solver._apply_explicit_forces()
     if params.collision:  # as in MPSSolver.step: the optional textbook collision stage moves r*, u*
-        solver._apply_collisions(DT)
+        solver._apply_collisions()
     solver._compute_number_density()
     solver._detect_free_surface()
-    solver._assemble_pressure(DT)
+    solver._assemble_pressure()
     assert int(solver._overflow.numpy()[0]) == 0, "neighbour list overflowed: the stored rows are truncated"
     return solver
 

@@ -30,10 +30,11 @@ scene = warp_mps.build_scene("still_water", params, water_depth=1.0, tank_width=
 s = warp_mps.MPSSolver(scene, params, device=args.device)
 dt = 1e-3
 s._build_neighbors()
-s._apply_explicit_forces(dt)
+s._set_time_step(dt)
+s._apply_explicit_forces()
 s._compute_number_density()
 s._detect_free_surface()
-s._assemble_pressure(dt)
+s._assemble_pressure()
 
 # the same matrix as BSR (1x1 blocks) from the neighbour-list slots
 nbr = s.matrix_columns.numpy().T  # slot-major [slot, row]

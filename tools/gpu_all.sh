@@ -3,10 +3,7 @@
 # TEST_FILTER, the 2D stage benchmark (BENCH2), the finer wave example, the 3D benchmark (BENCH3), each
 # under its own time limit so a slow part cannot starve the next. Results in $OUT (8 files).
 set -uo pipefail
-export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1 OPENBLAS_NUM_THREADS=1
-python3 -m pip install -q --no-index --no-deps --no-build-isolation --upgrade --target /tmp/site . || exit 1
-R=$PWD
-cd /tmp
+source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
 timeout "${T_TESTS:-120}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib "$R/tests" \
   -k "${TEST_FILTER:-cuda and (determinism or float64 or graph_modes)}" 2>&1 | tee "$OUT/pytest.log" | tail -4

@@ -2,10 +2,7 @@
 # On a lent CUDA machine (after the wheels of shared/gpu/prepare.sh are installed in /tmp/site):
 # install this checkout, run the test suite with the cuda:0 device, time dam breaks. Results in $OUT.
 set -uo pipefail
-export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1 OPENBLAS_NUM_THREADS=1
-python3 -m pip install -q --no-index --no-deps --no-build-isolation --upgrade --target /tmp/site . || exit 1
-R=$PWD
-cd /tmp
+source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
 python3 -c "import warp as wp; wp.init(); print(wp.__version__, wp.get_cuda_devices())" 2>&1 | tee -a "$OUT/gpu.txt"
 if [ "${SKIP_TESTS:-0}" != 1 ]; then

@@ -2,10 +2,7 @@
 # On a lent CUDA machine (wheels of shared/gpu/prepare.sh in /tmp/site): the finer wave-breaking example
 # (alone on the GPU, timed), then the breaking-mode sweep with its cases side by side. Results in $OUT.
 set -uo pipefail
-export PYTHONPATH=/tmp/site PYTHONUNBUFFERED=1 OPENBLAS_NUM_THREADS=1
-python3 -m pip install -q --no-index --no-deps --no-build-isolation --upgrade --target /tmp/site . || exit 1
-R=$PWD
-cd /tmp
+source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
 if [ -n "${EXAMPLE_RESOLUTION:-}" ]; then
   timeout "${EXAMPLE_TIMEOUT:-240}" python3 "$R/examples/wave_breaking.py" --device cuda:0 --resolution "$EXAMPLE_RESOLUTION" \
     --stage-path None --h5 /tmp/wb_fine.h5 2>&1 | tr '\r' '\n' | tail -2 | tee "$OUT/example_fine.txt"

@@ -94,10 +94,11 @@ def benchmark_state(
         s.step(dt)
     # the state every stage is timed on: neighbours, r*, n*, surface, matrix of the next step
     s._build_neighbors()
-    s._apply_explicit_forces(dt)
+    s._set_time_step(dt)  # the stages below read it from the device
+    s._apply_explicit_forces()
     s._compute_number_density()
     s._detect_free_surface()
-    s._assemble_pressure(dt)
+    s._assemble_pressure()
 
     # neighbour interactions: pairs inside r_e of each loop, counted on the host once
     x = s.positions_star.numpy()
@@ -115,13 +116,7 @@ def benchmark_state(
     matrix = (s.matrix_columns, s.matrix_counts, s.off_diagonal, s.diagonal)
 
     def cg_solve():
-        wp.launch(
-            K.initial_pressure_guess,
-            dim=s.particle_count,
-            inputs=[s.kinds, s.free_surface, s.pressure],
-            outputs=[pcg.x],
-            device=s.device,
-        )
+        s._initial_pressure_guess()
         s._solve_pressure()
 
     iter_batch = 50
@@ -146,17 +141,17 @@ def benchmark_state(
     stages = {
         "hash-grid build": lambda: s.grid.build(s.positions, s.search_radius),
         "neighbour list": s._build_neighbors,
-        "explicit viscosity + gravity": lambda: s._apply_explicit_forces(dt),
+        "explicit viscosity + gravity": s._apply_explicit_forces,
         "number density": s._compute_number_density,
         "free-surface flags": s._detect_free_surface,
-        "pressure assembly": lambda: s._assemble_pressure(dt),
+        "pressure assembly": s._assemble_pressure,
         f"CG start + {iter_batch} iterations (uncaptured)": cg_iterations,
         "CG mat-vec": matvec,
         "CG solve": cg_solve,
-        "pressure-gradient correction": lambda: s._correct(dt),
+        "pressure-gradient correction": s._correct,
     }
     if p.collision:
-        stages["collision"] = lambda: s._apply_collisions(dt)
+        stages["collision"] = s._apply_collisions
     if p.particle_shifting > 0.0:
         stages["particle shifting"] = s._shift_particles  # issue 8 (the other options time as their stage)
     stages["stages before the solve, launched"] = s._stages_before_solve

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from .solver import MPSSolver, StepStats
 
-__all__ = ["RunSummary", "simulate"]
+__all__ = ["RunSummary", "play_example", "simulate"]
 
 log = logging.getLogger(__name__)
 
@@ -81,3 +81,26 @@ def simulate(
         summary.frames += 1
     summary.wall_seconds = wallclock.perf_counter() - start
     return summary
+
+
+def play_example(example, num_frames: int, *, desc: str, quiet: bool = False) -> None:
+    """The examples' main loop (Warp's shape: step(), render(), close()): frame 0, then `num_frames` steps and
+    renders under a progress bar, then particles, steps and ms per step; the outputs are closed even when a
+    step fails, so every finished frame is on disk."""
+    from tqdm import trange
+
+    example.render()
+    try:
+        start = wallclock.perf_counter()
+        for _ in trange(num_frames, desc=desc, unit="frame", disable=quiet):
+            example.step()
+            example.render()
+        wall = wallclock.perf_counter() - start
+        s = example.solver
+        print(
+            f"{s.particle_count:,} particles ({s.scene.fluid_count:,} fluid), {s.step_index} steps to t = "
+            f"{s.time:.3g} s in {wall:.1f} s with output on {s.device}: "
+            f"{1e3 * wall / max(s.step_index, 1):.2f} ms/step"
+        )
+    finally:
+        example.close()

@@ -365,7 +365,7 @@ class MPSSolver:
         self._run_stages("after the solve", self._stages_after_solve)
         if self.mafl is not None:
             self._relocate_and_convect()  # MPS-MAFL: relocation, MAFL convection of u (and T) (paper section 3)
-            self._reduce_health()  # again, on the relocated state
+            self._reduce_health()  # on the relocated state
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
@@ -385,7 +385,8 @@ class MPSSolver:
         self._correct()  # pressure gradient (eq. 6) -> u, r at n+1
         if self.params.particle_shifting > 0.0:
             self._shift_particles()  # Fickian shifting (Lind et al. 2012; optional, issue 8)
-        self._reduce_health()
+        if self.mafl is None:  # with MAFL the health is reduced after the relocation (step), not twice
+            self._reduce_health()
 
     def _run_stages(self, name: str, stages) -> None:
         """The fixed-shape stages as one captured graph, replayed every step (params.stage_graphs), or launched."""
@@ -400,6 +401,7 @@ class MPSSolver:
         wp.capture_launch(graph)
 
     def _set_time_step(self, dt: float) -> None:
+        """dt [s] and 1/dt^2 into the device array every dt-dependent stage reads (set once per step)."""
         host = self._time_step_host.numpy()
         host[0], host[1] = dt, 1.0 / (dt * dt)  # float32 of the float64 values, as a float kernel argument was
         wp.copy(self._time_step, self._time_step_host)
@@ -421,9 +423,7 @@ class MPSSolver:
     def _conduct_heat(self, dt: float) -> None:
         self.thermal.conduct(self.positions, self.neighbors, self.neighbor_counts, dt)
 
-    def _apply_explicit_forces(self, dt: float | None = None) -> None:
-        if dt is not None:
-            self._set_time_step(dt)
+    def _apply_explicit_forces(self) -> None:
         if self._wall_depth is not None:
             wp.launch(
                 K.apply_viscosity_and_gravity_linear_wall,
@@ -458,9 +458,7 @@ class MPSSolver:
             device=self.device,
         )
 
-    def _apply_collisions(self, dt: float | None = None) -> None:
-        if dt is not None:
-            self._set_time_step(dt)
+    def _apply_collisions(self) -> None:
         # Gather from a copy of u*, r* so every thread sees the velocities before the stage.
         wp.copy(self._collision_positions, self.positions_star)
         wp.copy(self._collision_velocities, self.velocities_star)
@@ -515,13 +513,15 @@ class MPSSolver:
             device=self.device,
         )
 
-    def _assemble_pressure(self, dt: float | None = None) -> None:
-        if dt is not None:
-            self._set_time_step(dt)
+    def _assemble_pressure(self) -> None:
         if self._quiet_assembly:
             self._assemble_pressure_quiet()
         else:
             self._assemble_pressure_paper()
+        self._initial_pressure_guess()
+
+    def _initial_pressure_guess(self) -> None:
+        """The CG's start: the last step's pressure on the unknowns, 0 elsewhere."""
         wp.launch(
             K.initial_pressure_guess,
             dim=self.particle_count,
@@ -620,9 +620,7 @@ class MPSSolver:
         if self.params.clamp_negative_pressure:
             wp.launch(K.clamp_negative_pressure, dim=self.particle_count, inputs=[self.pressure], device=self.device)
 
-    def _correct(self, dt: float | None = None) -> None:
-        if dt is not None:
-            self._set_time_step(dt)
+    def _correct(self) -> None:
         if self.params.cmps_gradient:
             self._correct_cmps()
             return
