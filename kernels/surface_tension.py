@@ -1,0 +1,350 @@
+"""Interface curvature of the free surface and the Laplace pressure sigma kappa (issue 9), 2D.
+
+Curvature: a weighted least-squares parabola fitted to the free-surface particles around each one, in the
+frame of its normal (the local height-function fit of interface-tracking methods, e.g. Cummins, Francois &
+Kothe 2005; used for particle surfaces by, among others, Zhang 2010's MPS surface tension):
+    eta(xi) = a + b xi + c xi^2,  kappa_fit = -2 c / (1 + b^2)^(3/2)
+(kappa > 0 where the liquid is convex). The outermost particle centres lie half a spacing inside the interface
+(a lattice fills cells whose centres are (k + 1/2) l0 from its edge, as the scenes' walls), so the interface is
+the curve parallel to the fit at delta = l0 / 2 outward, whose curvature is kappa_fit / (1 + delta kappa_fit).
+
+Contact angle (wall adhesion): at a surface particle whose interface point x_s lies within a band of a wall,
+the curvature is that of the circular arc through x_s, with the particle's normal n_s there, that meets the
+wall at the set angle theta (measured in the liquid). A circle has n_s = kappa (x - c), so along it
+n_s . n_w = kappa h(x) + cos(theta), h the height above the wall: kappa = (n_s . n_w - cos theta) / h. This is
+exact for a cap at equilibrium (every particle sees kappa = 1/R) and, away from it, turns the unbalanced Young
+force sigma (cos theta_actual - cos theta) into a pressure at the contact line (as the wall-adhesion normal of
+Brackbill, Kothe & Zemach 1992 does for CSF).
+
+The Dirichlet value of a surface row is then P_i = sigma kappa_i (Young-Laplace), added to surface_pressure.
+Every kernel gathers (writes its own particle only).
+"""
+
+import warp as wp
+
+from .constants import DUMMY, FLUID, WALL
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.struct
+class SurfaceTensionConstants:
+    """Constants of the curvature fit and the Laplace pressure (warp_mps.surface_tension fills them)."""
+
+    radius: float  # fit radius [m]: surface neighbours within it enter the parabola fit
+    offset: float  # delta [m]: the interface lies this far outside the outermost particle centres (l0 / 2)
+    sigma: float  # surface tension [N/m]
+    curvature_limit: float  # |kappa| cap [1/m] (a fit over too few points must not blow the pressure up)
+    contact_enabled: int  # 1: the contact-angle arc at particles near a wall
+    cos_contact: float  # cos(theta) of the set contact angle
+    contact_band: float  # [m] interface points closer than this to the wall surface use the arc
+    wall_offset: float  # [m] the wall surface lies this far outside the wall particles' centres (l0 / 2)
+    smoothing_radius: float  # [m] radius of the curvature average over surface neighbours (0 = none)
+
+
+@wp.func
+def fit_weight(r: float, radius: float):
+    """(1 - (r/R)^2)^2: smooth, 1 at the particle itself, 0 at the fit radius."""
+    if r >= radius:
+        return 0.0
+    q = r / radius
+    s = 1.0 - q * q
+    return s * s
+
+
+@wp.func
+def is_liquid_surface(kind: wp.int8, free_surface: wp.uint8):
+    return kind == FLUID and free_surface != wp.uint8(0)
+
+
+@wp.kernel
+def compute_interface_normal(
+    c: SurfaceTensionConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    normals: wp.array[wp.vec3],
+):
+    """First guess of the outward unit normal of a liquid surface particle: minus the gradient of the liquid
+    colour sum_j w(r_ij) (fluid neighbours only, so a wall does not tilt it less than it must); 0 elsewhere.
+    The parabola fit refines it (its slope b)."""
+    i = wp.tid()
+    if not is_liquid_surface(kinds[i], free_surface[i]):
+        normals[i] = wp.vec3(0.0)
+        return
+    xi = positions[i]
+    g = wp.vec3(0.0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] == FLUID:
+            d = positions[j] - xi
+            r = wp.length(d)
+            w = fit_weight(r, c.radius)
+            if w > 0.0 and r > 0.0:
+                g += d * (w / r)
+    length = wp.length(g)
+    if length > 0.0:
+        normals[i] = -g / length
+    else:
+        normals[i] = wp.vec3(0.0)
+
+
+@wp.kernel
+def flag_outermost(
+    c: SurfaceTensionConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    guess_normals: wp.array[wp.vec3],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    outermost: wp.array[wp.uint8],
+):
+    """outermost = 1 for a liquid surface particle with no fluid neighbour in the 45-degree cone along its
+    normal within 2 l0 (the scan-cone test of Marrone et al. 2010, simplified): the particles of the band
+    eq. 11 flags that lie on the interface itself, not a spacing below it."""
+    i = wp.tid()
+    outermost[i] = wp.uint8(0)
+    n = guess_normals[i]
+    if not is_liquid_surface(kinds[i], free_surface[i]) or wp.length(n) == 0.0:
+        return
+    t = wp.vec3(-n[1], n[0], 0.0)
+    xi = positions[i]
+    l0 = 2.0 * c.offset
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] == FLUID:
+            d = positions[j] - xi
+            e = wp.dot(d, n)
+            if e > 0.35 * l0 and e < 2.0 * l0 and wp.abs(wp.dot(d, t)) < e:
+                return
+    outermost[i] = wp.uint8(1)
+
+
+@wp.kernel
+def compute_interface_curvature(
+    c: SurfaceTensionConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    guess_normals: wp.array[wp.vec3],
+    outermost: wp.array[wp.uint8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    curvature: wp.array[float],
+    normals: wp.array[wp.vec3],
+    contact: wp.array[wp.uint8],
+):
+    """kappa [1/m] of the interface at each liquid surface particle (module docstring: parabola fit, offset to
+    the interface, contact-angle arc near walls), the refined outward normal, and contact = 1 where the arc was
+    used. 0 / zero vector / 0 for every other particle."""
+    i = wp.tid()
+    curvature[i] = 0.0
+    contact[i] = wp.uint8(0)
+    normals[i] = guess_normals[i]
+    n = guess_normals[i]
+    if not is_liquid_surface(kinds[i], free_surface[i]) or wp.length(n) == 0.0:
+        return
+    t = wp.vec3(-n[1], n[0], 0.0)
+    xi = positions[i]
+    # weighted normal equations of eta = a + b xi + c xi^2 over the surface neighbours and i itself
+    m = wp.mat33(0.0)
+    v = wp.vec3(0.0)
+    used = int(0)
+    if outermost[i] != wp.uint8(0):
+        m += wp.outer(wp.vec3(1.0, 0.0, 0.0), wp.vec3(1.0, 0.0, 0.0))  # i at (0, 0), weight 1
+        used = 1
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if outermost[j] != wp.uint8(0):
+            d = positions[j] - xi
+            w = fit_weight(wp.length(d), c.radius)
+            if w > 0.0:
+                s = wp.dot(d, t)
+                e = wp.dot(d, n)
+                basis = wp.vec3(1.0, s, s * s)
+                m += wp.outer(basis, basis) * w
+                v += basis * (w * e)
+                used += 1
+    if used < 4:  # a parabola needs three points and a spare; an isolated droplet keeps kappa = 0
+        return
+    # scale-free conditioning test on the xi^2 moment (all points nearly at one xi: no curvature information)
+    if wp.determinant(m) <= 1.0e-6 * m[0, 0] * m[1, 1] * m[2, 2]:
+        return
+    coef = wp.inverse(m) * v
+    b = coef[1]
+    q = 1.0 + b * b
+    kappa_fit = -2.0 * coef[2] / (q * wp.sqrt(q))
+    ns = (n - t * b) / wp.sqrt(q)  # outward normal of the fitted curve at xi = 0
+    normals[i] = ns
+    # the parallel curve delta outward (guard 1 + delta kappa > 0: a fit radius below delta is no curve)
+    kappa = kappa_fit / wp.max(1.0 + c.offset * kappa_fit, 0.25)
+    if c.contact_enabled != 0:
+        # wall normal from the wall and dummy neighbours (into the fluid), height from the nearest wall particle
+        gw = wp.vec3(0.0)
+        for k in range(neighbor_counts[i]):
+            j = neighbors[k, i]
+            if kinds[j] == WALL or kinds[j] == DUMMY:
+                d = xi - positions[j]
+                r = wp.length(d)
+                w = fit_weight(r, c.radius)
+                if w > 0.0 and r > 0.0:
+                    gw += d * (w / r)
+        if wp.length(gw) > 0.0:
+            nw = wp.normalize(gw)
+            xs = xi + ns * c.offset  # the interface point
+            h = float(1.0e30)
+            for k in range(neighbor_counts[i]):
+                j = neighbors[k, i]
+                if kinds[j] == WALL:
+                    h = wp.min(h, wp.dot(xs - positions[j], nw) - c.wall_offset)
+            if h < c.contact_band:
+                h = wp.max(h, c.offset)
+                kappa = (wp.dot(ns, nw) - c.cos_contact) / h
+                contact[i] = wp.uint8(1)
+    curvature[i] = wp.clamp(kappa, -c.curvature_limit, c.curvature_limit)
+
+
+@wp.kernel
+def add_laplace_pressure(
+    c: SurfaceTensionConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    curvature: wp.array[float],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    surface_pressure: wp.array[float],
+):
+    """surface_pressure_i += sigma kappa_i (Young-Laplace) at liquid surface rows, kappa averaged over the
+    surface neighbours within smoothing_radius (weight fit_weight; contact-line particles keep their own)."""
+    i = wp.tid()
+    if not is_liquid_surface(kinds[i], free_surface[i]):
+        return
+    kappa = curvature[i]
+    if c.smoothing_radius > 0.0:
+        xi = positions[i]
+        total = kappa
+        weights = float(1.0)
+        for k in range(neighbor_counts[i]):
+            j = neighbors[k, i]
+            if is_liquid_surface(kinds[j], free_surface[j]):
+                w = fit_weight(wp.length(positions[j] - xi), c.smoothing_radius)
+                if w > 0.0:
+                    total += w * curvature[j]
+                    weights += w
+        kappa = total / weights
+    surface_pressure[i] = surface_pressure[i] + c.sigma * kappa
+
+
+@wp.func
+def solve_spatial(a: wp.spatial_matrix, b: wp.spatial_vector):
+    """x with a x = b (6x6, Gaussian elimination with partial pivoting); 0 if a is singular."""
+    m = a
+    x = b
+    for col in range(6):
+        piv = col
+        best = wp.abs(m[col, col])
+        for r in range(col + 1, 6):
+            if wp.abs(m[r, col]) > best:
+                best = wp.abs(m[r, col])
+                piv = r
+        if best <= 1.0e-30:
+            return wp.spatial_vector()
+        if piv != col:
+            for k in range(6):
+                tmp = m[col, k]
+                m[col, k] = m[piv, k]
+                m[piv, k] = tmp
+            tmp2 = x[col]
+            x[col] = x[piv]
+            x[piv] = tmp2
+        for r in range(col + 1, 6):
+            f = m[r, col] / m[col, col]
+            for k in range(col, 6):
+                m[r, k] = m[r, k] - f * m[col, k]
+            x[r] = x[r] - f * x[col]
+    for cc in range(6):
+        row = 5 - cc
+        s = x[row]
+        for k in range(row + 1, 6):
+            s = s - m[row, k] * x[k]
+        x[row] = s / m[row, row]
+    return x
+
+
+@wp.kernel
+def compute_colour(
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    radius: float,
+    full_sum: float,
+    colour: wp.array[float],
+):
+    """Smoothed liquid colour C_i = sum_{j fluid, incl. i} W(r_ij) / W_lattice (1 deep in the liquid)."""
+    i = wp.tid()
+    xi = positions[i]
+    s = float(1.0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] == FLUID:
+            s += fit_weight(wp.length(positions[j] - xi), radius)
+    colour[i] = s / full_sum
+
+
+@wp.kernel
+def compute_level_set_curvature(
+    c: SurfaceTensionConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    colour: wp.array[float],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    curvature: wp.array[float],
+    normals: wp.array[wp.vec3],
+):
+    """Quadratic least-squares fit of C around i: kappa of the iso-line -t.H.t/|g|, moved to C = 1/2."""
+    i = wp.tid()
+    curvature[i] = 0.0
+    normals[i] = wp.vec3(0.0)
+    if not is_liquid_surface(kinds[i], free_surface[i]):
+        return
+    xi = positions[i]
+    ci = colour[i]
+    # unknowns: dC = gx x + gy y + hxx x^2/2 + hxy x y + hyy y^2/2 (C_i itself as the constant)
+    a = wp.spatial_matrix()
+    rhs = wp.spatial_vector()
+    count = int(0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] == FLUID:
+            d = positions[j] - xi
+            w = fit_weight(wp.length(d), c.radius)
+            if w > 0.0:
+                x = d[0]
+                y = d[1]
+                basis = wp.spatial_vector(x, y, 0.5 * x * x, x * y, 0.5 * y * y, 0.0)
+                a += wp.outer(basis, basis) * w
+                rhs += basis * (w * (colour[j] - ci))
+                count += 1
+    if count < 6:
+        return
+    a[5, 5] = 1.0
+    sol = solve_spatial(a, rhs)
+    g = wp.vec3(sol[0], sol[1], 0.0)
+    gl = wp.length(g)
+    if gl <= 0.0:
+        return
+    n = -g / gl
+    t = wp.vec3(-n[1], n[0], 0.0)
+    htt = sol[2] * t[0] * t[0] + 2.0 * sol[3] * t[0] * t[1] + sol[4] * t[1] * t[1]
+    kappa_iso = -htt / gl
+    s = (ci - 0.5) / gl  # distance from i out to the C = 1/2 line (first order)
+    kappa = kappa_iso / wp.max(1.0 + kappa_iso * s, 0.25)
+    normals[i] = n
+    curvature[i] = wp.clamp(kappa, -c.curvature_limit, c.curvature_limit)
