@@ -33,6 +33,7 @@ from .pcg import (
     update_solution,
 )
 from .pressure import (
+    apply_surface_pressure,
     assemble_pressure_system,
     clamp_negative_pressure,
     initial_pressure_guess,
@@ -83,6 +84,7 @@ __all__ = [
     "apply_particle_shift",
     "apply_pressure_gradient_cmps",
     "apply_pressure_gradient",
+    "apply_surface_pressure",
     "apply_viscosity_and_gravity",
     "apply_viscosity_and_gravity_linear_wall",
     "assemble_pressure_system",

@@ -120,6 +120,44 @@ def initial_pressure_guess(
 
 
 @wp.kernel
+def apply_surface_pressure(
+    c: MPSConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    surface_pressure: wp.array[float],
+    rhs: wp.array[float],
+    x: wp.array(dtype=Any),
+):
+    """Non-zero Dirichlet values P_j = s_j at the free-surface rows (eq. 11 generalised: a gas pressure or a
+    capillary jump sigma kappa at the surface; issue 9), after the paper's assembly and the initial guess.
+
+    A known P_j moves to the right-hand side of every unknown row that sees it: A_ij P_j = -coef w_ij s_j, so
+    b_i += coef w_ij s_j (eq. 8's coefficients, as assembled). The Dirichlet row itself is P_j = s_j (identity
+    row, b_j = s_j) and its start value is exact, so the CG's residual there is zero from the first iteration.
+    """
+    i = wp.tid()
+    if kinds[i] == DUMMY:
+        return
+    if free_surface[i] != wp.uint8(0):
+        rhs[i] = surface_pressure[i]
+        x[i] = type(x[i])(surface_pressure[i])
+        return
+    xi = positions[i]
+    coef = 2.0 * float(c.dim) / (c.lambda_laplacian * c.n0_laplacian)
+    known = float(0.0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] != DUMMY and free_surface[j] != wp.uint8(0):
+            w = weight(wp.length(positions[j] - xi), c.radius_laplacian)
+            if w > 0.0:
+                known += coef * w * surface_pressure[j]
+    rhs[i] = rhs[i] + known
+
+
+@wp.kernel
 def clamp_negative_pressure(pressure: wp.array[float]):
     """Optional (not the paper's): P = max(P, 0)."""
     i = wp.tid()

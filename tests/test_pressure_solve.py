@@ -38,11 +38,15 @@ SCENES = {
 }
 
 
-def assembled(name: str, device: str, **changes) -> MPSSolver:
-    """A solver of scene `name` after the stages of one step up to the assembly of eq. 10."""
+def assembled(name: str, device: str, surface_values=None, **changes) -> MPSSolver:
+    """A solver of scene `name` after the stages of one step up to the assembly of eq. 10; `surface_values`
+    (host array, one per particle) become the free-surface rows' Dirichlet values when given."""
     dim, spacing, scene_name, options = SCENES[name]
     params = MPSParams(dim=dim, particle_spacing=spacing, **changes)
     solver = MPSSolver(build_scene(scene_name, params, **options), params, device=device)
+    if surface_values is not None:
+        values = wp.array(np.asarray(surface_values, np.float32), dtype=float, device=solver.device)
+        target = solver.add_surface_pressure_source(lambda: wp.copy(target, values))
     solver._build_neighbors()
     solver._set_time_step(DT)
     solver._apply_explicit_forces()
@@ -50,6 +54,8 @@ def assembled(name: str, device: str, **changes) -> MPSSolver:
         solver._apply_collisions()
     solver._compute_number_density()
     solver._detect_free_surface()
+    if solver.surface_pressure is not None:
+        solver._fill_surface_pressure()
     solver._assemble_pressure()
     assert int(solver._overflow.numpy()[0]) == 0, "neighbour list overflowed: the stored rows are truncated"
     return solver
@@ -295,3 +301,95 @@ def test_float64_cg_reaches_a_tolerance_below_the_float32_floor(device, name):
     true32 = np.linalg.norm(b - A @ x32_all[idx]) / b_norm
     print(f"{name}: float64 CG {iterations} iterations, true residual {true_rel:.2e}; float32 {true32:.2e}")
     assert true32 > 10 * tol
+
+
+def surface_rows(solver: MPSSolver) -> tuple[np.ndarray, np.ndarray]:
+    """(unknown, dirichlet) masks: solved rows, and the free-surface rows whose P is known."""
+    solved = solver.kinds.numpy() != 2
+    surface = solver.free_surface.numpy() != 0
+    return solved & ~surface, solved & surface
+
+
+@pytest.mark.parametrize("name", ["still_water-2d", "dam_break-2d"])
+def test_surface_pressure_values_enter_the_right_hand_side(device, name):
+    """Known P_j = s_j at free-surface rows (issue 9) move coef w_ij s_j (eq. 8) into b_i of each unknown row.
+
+    Reference: the same sum on the host, with eq. 4's weight over a k-d tree of r*, in float64. The kernel adds
+    it to the float32 b of the paper's assembly, so the two agree to float32 rounding of |b| + the added sum
+    (a few units of 2^-24, times the ~20 terms summed). Surface rows become P = s (identity, b = s).
+    """
+    base = assembled(name, device)
+    n = base.particle_count
+    rng = np.random.default_rng(3)
+    values = rng.uniform(-300.0, 800.0, n)  # [Pa]: a gas pressure plus a capillary jump, either sign
+    solver = assembled(name, device, surface_values=values)
+    unknown, dirichlet = surface_rows(solver)
+    assert np.array_equal(solver.free_surface.numpy(), base.free_surface.numpy())
+    assert dirichlet.sum() > 10
+
+    c, lattice = solver.constants, solver.lattice
+    re = c.radius_laplacian
+    coef = 2.0 * solver.params.dim / (lattice.lambda_laplacian * lattice.n0_laplacian)
+    x = solver.positions_star.numpy().astype(np.float64)
+    tree = cKDTree(x)
+    expected = np.zeros(n)
+    magnitude = np.zeros(n)  # sum of |terms| at their largest weight re / r: the scale of their rounding
+    values32 = values.astype(np.float32).astype(np.float64)
+    for i in np.flatnonzero(unknown):
+        for j in tree.query_ball_point(x[i], re * (1.0 + 1.0e-5)):  # pairs at r ~ re may round either way
+            if dirichlet[j] and j != i:
+                r = max(np.linalg.norm(x[j] - x[i]), 1.0e-6 * re)
+                expected[i] += coef * max(re / r - 1.0, 0.0) * values32[j]
+                magnitude[i] += coef * re / r * abs(values32[j])
+    b0, b = base.rhs.numpy().astype(np.float64), solver.rhs.numpy().astype(np.float64)
+    added = (b - b0)[unknown]
+    # float32: r carries ~4 units of rounding (differences, squares, sqrt), so each weight re/r - 1 errs by
+    # ~4u re/r; the sum of ~20 terms and the add to b0 bring a few more: 64 u covers it.
+    scale = np.abs(b0[unknown]) + magnitude[unknown]
+    error = np.abs(added - expected[unknown])
+    assert np.all(error <= 64 * U32 * scale), np.max(error / scale) / U32
+    assert np.count_nonzero(expected[unknown]) > 10  # the rows next to the surface did get a known term
+    assert np.array_equal(b[dirichlet], values32[dirichlet])
+    assert np.array_equal(solver.pcg.x.numpy()[dirichlet], values.astype(np.float32)[dirichlet])
+
+
+def test_uniform_surface_pressure_shifts_the_solution(device):
+    """A uniform gas pressure p_a on the whole free surface adds p_a to P everywhere and moves nothing.
+
+    Exact: every row of eq. 8 sums to zero over all its neighbours (A_ii = coef sum_j w_ij, no compressibility),
+    so P + p_a solves the system with P_j = p_a at the surface. Tolerance: both solves stop at the CG tolerance
+    (1e-7 relative to |b|; with cond < 100 the forward error is 1e-5 of |P| ~ p_a = 1e4 Pa).
+    After one whole step, the gradient of eq. 6 (P_j - P_min) cancels the shift: positions agree to float32
+    rounding of the pressures' differences (relative ~1e-6 of the step's displacement, far below l0).
+    """
+    p_a = 1.0e4
+    name = "still_water-2d"
+    base = assembled(name, device, cg_tolerance=1.0e-7)
+    solver = assembled(name, device, surface_values=np.full(base.particle_count, p_a), cg_tolerance=1.0e-7)
+    for s in (base, solver):
+        _, _, converged = s._solve_pressure()
+        assert converged
+    unknown, dirichlet = surface_rows(solver)
+    x0 = base.pcg.x.numpy().astype(np.float64)
+    x1 = solver.pcg.x.numpy().astype(np.float64)
+    assert np.all(x1[dirichlet] == np.float32(p_a))
+    # Forward error of each solve <= cond x relative residual, cond < 100 for this tank (asserted by
+    # test_pcg_agrees_with_direct_solve): 1e-5 of |x|, where |x| ~ p_a + rho g h with the shift.
+    scale = np.abs(x0[unknown]).max() + p_a
+    assert np.max(np.abs(x1[unknown] - x0[unknown] - p_a)) <= 1.0e-5 * scale
+
+    dim, spacing, scene_name, options = SCENES[name]
+    runs = []
+    for shift in (None, p_a):
+        # the optional P >= 0 clamp is not shift-invariant: off in both
+        params = MPSParams(dim=dim, particle_spacing=spacing, cg_tolerance=1.0e-7, clamp_negative_pressure=False)
+        run = MPSSolver(build_scene(scene_name, params, **options), params, device=device)
+        if shift is not None:
+            run.add_surface_pressure_source(lambda r=run, v=shift: r.surface_pressure.fill_(v))
+        for _ in range(3):
+            run.step(DT)
+        runs.append((run.positions.numpy(), run.pressure.numpy()))
+    moved = np.abs(runs[1][0] - runs[0][0]).max()
+    assert moved <= 1.0e-3 * spacing, f"a uniform surface pressure moved particles by {moved / spacing:.2g} l0"
+    fluid = solver.kinds.numpy() == 0
+    assert np.median(runs[1][1][fluid] - runs[0][1][fluid]) == pytest.approx(p_a, rel=1e-4)

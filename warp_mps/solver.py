@@ -156,6 +156,10 @@ class MPSSolver:
         candidates = np.flatnonzero(solved)
         self.pressure_reference = int(candidates[np.argmax(scene.positions[candidates, 1])])
         self._dirichlet_count = wp.zeros(1, dtype=wp.int32, device=d)
+        # Non-zero Dirichlet values at free-surface rows (gas pressure, capillary jump; issue 9): allocated by the
+        # first add_surface_pressure_source, so scenes without them launch nothing new.
+        self.surface_pressure: wp.array | None = None
+        self._surface_pressure_sources: list = []
         # Issue 7 stages, built only when the scene declares them: temperature (eq. 3) and MPS-MAFL.
         self.thermal = None
         if "temperature" in scene.physics:
@@ -378,6 +382,8 @@ class MPSSolver:
             self._apply_collisions()  # short-range inelastic pairs (textbook; optional)
         self._compute_number_density()  # n* at r* (eq. 5)
         self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
+        if self.surface_pressure is not None:
+            self._fill_surface_pressure()  # P = s_i there instead (gas pressure, sigma kappa; issue 9)
         self._assemble_pressure()  # eq. 10 with the Laplacian model
 
     def _stages_after_solve(self) -> None:
@@ -519,6 +525,51 @@ class MPSSolver:
         else:
             self._assemble_pressure_paper()
         self._initial_pressure_guess()
+        if self.surface_pressure is not None:
+            wp.launch(
+                K.apply_surface_pressure,
+                dim=self.particle_count,
+                inputs=[
+                    self.constants,
+                    self.positions_star,
+                    self.kinds,
+                    self.free_surface,
+                    self.neighbors,
+                    self.neighbor_counts,
+                    self.surface_pressure,
+                ],
+                outputs=[self.rhs, self.pcg.x],
+                device=self.device,
+            )
+
+    def add_surface_pressure_source(self, fill, *, graph_safe: bool = True) -> wp.array:
+        """Register `fill()`, which ADDS its part of the free-surface rows' Dirichlet values [Pa] to
+        `self.surface_pressure` every step, after free-surface detection (flags and n* at r* are current) and
+        before assembly; the array is zeroed before the sources run. A source that does host work (numpy)
+        passes graph_safe=False: the stage graphs are then off for this solver. Returns the array.
+
+        The known values enter eq. 10 through kernels.pressure.apply_surface_pressure, with eq. 8's
+        coefficients; the higher-order Laplacian (issue 8) would need its own and is refused.
+        """
+        if self.params.higher_order_laplacian:
+            from .params import ParameterError
+
+            raise ParameterError(
+                "higher_order_laplacian = True: surface pressure values (issue 9) need the paper's Laplacian (eq. 8)"
+            )
+        if self.surface_pressure is None:
+            self.surface_pressure = wp.zeros(self.particle_count, dtype=float, device=self.device)
+        self._surface_pressure_sources.append(fill)
+        if not graph_safe:
+            self._stage_graphs = None
+        elif self._stage_graphs:
+            self._stage_graphs = {}  # captured without this source: capture again at the next step
+        return self.surface_pressure
+
+    def _fill_surface_pressure(self) -> None:
+        self.surface_pressure.zero_()
+        for fill in self._surface_pressure_sources:
+            fill()
 
     def _initial_pressure_guess(self) -> None:
         """The CG's start: the last step's pressure on the unknowns, 0 elsewhere."""
