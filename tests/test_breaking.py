@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from warp_mps.breaking import classify_breaking, front_angular_velocity, overturning_length
+from warp_mps.breaking import classify_breaking, front_angular_velocity, overturning_length, surface_crests
 
 L0 = 0.01
 D = 0.1  # still-water depth [m]
@@ -111,3 +111,44 @@ def test_onset_and_types_from_a_synthetic_crest():
     frames, toe, slope = frames_with_crest(0.90, -1.0)
     result = classify(frames, toe, slope)
     assert result.rotation == pytest.approx(1.0, rel=1e-6) and result.kind_rotation == "spilling"
+
+
+def test_surface_crests_of_a_quantised_cosine_wave():
+    # Columns of round((D + A cos(2 pi x / lam)) / L0) particles, A = 3 l0, lam = 0.25 m: crests at 0.25, 0.5,
+    # 0.75 m. The top is flat over the columns with 3 cos >= 2.5 (|x - x_c| <= acos(5/6) lam / (2 pi) = 2.3 l0)
+    # and the first of a flat top is taken: each crest within 2.5 l0 seaward of the exact one, eta = 3 l0,
+    # trough -3 l0. The column at x = 0 has no seaward surface to rise above: not a crest.
+    amplitude, lam = 3 * L0, 0.25
+    cols = []
+    for c in range(100):
+        xc = (c + 0.5) * L0
+        n = round((D + amplitude * math.cos(2 * math.pi * xc / lam)) / L0)
+        cols += [[xc, (k + 0.5) * L0, 0.0] for k in range(n)]
+    x = np.array(cols)
+    body = np.arange(len(x))
+    crests = surface_crests(
+        x, np.zeros_like(x), body, L0, D, toe=2.0, slope=0.1, wavelength=lam, min_prominence=1.5 * L0
+    )
+    assert [round(c.x / lam) for c in crests] == [1, 2, 3]
+    for c in crests:
+        exact = round(c.x / lam) * lam
+        assert -2.5 * L0 <= c.x - exact <= 0.0
+        assert c.eta == pytest.approx(amplitude) and c.trough == pytest.approx(-amplitude)
+        assert c.depth == pytest.approx(D) and c.celerity == pytest.approx(math.sqrt(G * (D + amplitude)))
+
+
+def test_swash_on_the_dry_beach_is_not_a_breaking_crest():
+    # A beach of slope 0.3 from x = 0.5 m: the still shoreline is at 0.5 + D / 0.3 = 0.833 m. A tongue of swash two
+    # particles thick runs up the dry beach (x = 0.85-0.95 m, above the still level) at 2 m/s, far above the
+    # celerity of its thin layer: the highest, fastest fluid in the tank, yet not a wave crest (shoreward of the
+    # shoreline). No crest, so no onset.
+    toe, slope = 0.5, 0.3
+    x = water()
+    x = x[x[:, 1] > np.maximum(x[:, 0] - toe, 0.0) * slope]
+    swash = [[xc, (xc - toe) * slope + (k + 0.5) * L0, 0.0] for xc in np.arange(0.845, 0.95, L0) for k in range(2)]
+    x = np.vstack([x, swash])
+    v = np.zeros_like(x)
+    v[-len(swash) :, 0] = 2.0
+    kinds = np.zeros(len(x), np.int8)
+    frames = [(1.0 + 0.05 * k, x, v, kinds) for k in range(10)]
+    assert classify(frames, toe, slope).kind == "none"

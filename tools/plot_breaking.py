@@ -39,6 +39,7 @@ result = classify_breaking(
     period=opt["wave_period"],
     wavelength=motion.wavelength,
     t_min=motion.ramp_time,
+    wave_height=opt["wave_height"],
 )
 print(result)
 k0 = int(np.argmin([abs(f["time"] - result.time) for f in frames])) - args.step

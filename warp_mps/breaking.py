@@ -7,6 +7,13 @@ speed, taken as the shallow-water celerity sqrt(g (d + eta)) of the local depth 
 The breaking point is that crest: position, still-water depth d_b and breaker height H_b (crest minus the
 lowest surface between it and one wavelength seaward).
 
+Crests are followed one by one (`surface_crests`): the local maxima of the main body's surface profile (top of
+each column of width l0) that stand above the still-water level and rise at least `min_prominence` above the
+surface half a wavelength seaward, seaward of the still-water shoreline. The swash tongue running up the dry
+beach is thus never a crest (it was, when the crest was the body's highest point shoreward of the toe: on a
+beach the swash is often higher than the steepening wave). After onset the breaking crest is tracked from
+frame to frame (the crest nearest to where it would be at its celerity), and the front is taken around it.
+
 Type (overturning-jet criterion, in place of the paper's angular momentum of the front, whose threshold it
 does not give): after onset, a plunging breaker throws a jet ahead of its face, so some column of the main
 fluid body holds fluid above the still-water level over an empty gap of at least `gap` l0 (air under the
@@ -35,11 +42,13 @@ from .analysis import main_body
 
 __all__ = [
     "BreakingResult",
+    "Crest",
     "bed_height",
     "classify_breaking",
-    "crest_state",
     "front_angular_velocity",
     "overturning_length",
+    "surface_crests",
+    "surface_profile",
 ]
 
 
@@ -47,20 +56,77 @@ def bed_height(x: np.ndarray, toe: float, slope: float) -> np.ndarray:
     return np.where(x < toe, 0.0, (x - toe) * slope)
 
 
-def crest_state(positions, velocities, body, spacing, depth, toe, slope, gravity=9.81, x_min=None):
-    """The highest surface point of the main body shoreward of x_min: (x, eta, u_crest, celerity, local depth)."""
+@dataclass(frozen=True)
+class Crest:
+    x: float
+    """column centre [m]"""
+    eta: float
+    """elevation above the still-water level [m] (top particle's centre + l0/2)"""
+    trough: float
+    """lowest surface elevation within half a wavelength seaward [m]"""
+    u: float
+    """largest horizontal velocity in the crest's top [m/s]"""
+    celerity: float
+    """shallow-water celerity sqrt(g (d + eta)) [m/s]"""
+    depth: float
+    """still-water depth d under the crest [m]"""
+
+
+def surface_profile(x: np.ndarray, y: np.ndarray, spacing: float) -> tuple[np.ndarray, np.ndarray]:
+    """(column centres, top y) of the columns of width l0 that hold fluid, in increasing x."""
+    cols = np.floor(x / spacing).astype(np.int64)
+    order = np.argsort(cols, kind="stable")
+    cols, ys = cols[order], y[order]
+    starts = np.flatnonzero(np.r_[True, np.diff(cols) != 0])
+    return (cols[starts] + 0.5) * spacing, np.maximum.reduceat(ys, starts)
+
+
+def surface_crests(
+    positions,
+    velocities,
+    body,
+    spacing,
+    depth,
+    toe,
+    slope,
+    *,
+    wavelength,
+    min_prominence,
+    gravity=9.81,
+    x_min=-np.inf,
+):
+    """The wave crests of the main body between x_min and the still-water shoreline, seaward first.
+
+    A crest is a column whose top is the highest within +-2 columns (the first of a flat top; both neighbours
+    present), above the still-water level, and at least `min_prominence` [m] above the lowest top within half a
+    wavelength seaward.
+    """
     x, y = positions[body, 0], positions[body, 1]
     u = velocities[body, 0]
-    keep = x >= (x_min if x_min is not None else -np.inf)
-    if not keep.any():
-        return None
-    x, y, u = x[keep], y[keep], u[keep]
-    top = np.argmax(y)
-    eta = y[top] + 0.5 * spacing - depth
-    d = max(depth - float(bed_height(np.array([x[top]]), toe, slope)[0]), spacing)
-    near = np.abs(x - x[top]) < 1.5 * spacing
-    crest_u = float(np.max(u[near & (y > y[top] - 1.5 * spacing)]))
-    return float(x[top]), float(eta), crest_u, math.sqrt(gravity * max(d + eta, spacing)), d
+    cx, top = surface_profile(x, y, spacing)
+    eta = top + 0.5 * spacing - depth
+    n = len(cx)
+    shoreline = toe + depth / slope if slope > 0.0 else np.inf
+    found = []
+    for k in range(n):
+        if eta[k] <= 0.0 or not (x_min <= cx[k] < shoreline - spacing):
+            continue
+        if k < 2 or k + 2 >= n:  # the profile ends within the window: not a confirmed maximum
+            continue
+        lo, hi = k - 2, k + 3
+        window = eta[lo:hi]
+        if eta[k] < window.max() or (k > lo and eta[k - 1] == eta[k]):
+            continue
+        seaward = (cx >= cx[k] - 0.5 * wavelength) & (cx <= cx[k])
+        trough = float(eta[seaward].min())
+        if eta[k] - trough < min_prominence:
+            continue
+        d = depth - float(bed_height(np.array([cx[k]]), toe, slope)[0])
+        near = (np.abs(x - cx[k]) <= 1.5 * spacing) & (y > top[k] - 1.5 * spacing)
+        crest_u = float(np.max(u[near]))
+        c = math.sqrt(gravity * max(d + eta[k], spacing))
+        found.append(Crest(float(cx[k]), float(eta[k]), trough, crest_u, c, d))
+    return found
 
 
 def overturning_length(positions, body, spacing, *, gap: float = 2.0, y_min: float | None = None) -> float:
@@ -129,55 +195,59 @@ def classify_breaking(
     period,
     wavelength,
     t_min,
+    wave_height=None,
     overhang=3.0,
     gap=3.0,
     onset_ratio=0.85,
     rotation=0.5 * math.pi,
 ):
-    """Scan frames [(time, positions, velocities, kinds)] from t_min on: onset, breaking point and type."""
+    """Scan frames [(time, positions, velocities, kinds)] from t_min on: onset, breaking point and type.
+
+    Crests count when they rise 1.5 l0, or a quarter of `wave_height` [m] if given, above the seaward trough
+    (the disordered surface layer makes bumps of about one l0).
+    """
+    prominence = max(1.5 * spacing, 0.25 * wave_height if wave_height else 0.0)
     onset = None
+    tracked = None  # (time, x, celerity) of the breaking crest
     angle, t_prev = 0.0, None
     for t, pos, vel, kinds in frames:
         if t < t_min:
             continue
         body = main_body(pos, kinds, spacing)
-        state = crest_state(pos, vel, body, spacing, depth, toe, slope, x_min=toe)  # waves break on the beach
-        if state is None:
-            continue
-        xc, eta, u, c, d = state
-        if onset is None and u >= onset_ratio * c:
-            x, y = pos[body, 0], pos[body, 1]
-            seaward = (x > xc - wavelength) & (x < xc)
-            trough = (
-                float(np.min(_surface(x[seaward], y[seaward], spacing))) + 0.5 * spacing - depth
-                if seaward.any()
-                else 0.0
-            )
-            onset = BreakingResult(True, t, xc, d, eta - trough)
-        if onset is not None:
+        crests = surface_crests(
+            pos, vel, body, spacing, depth, toe, slope, wavelength=wavelength, min_prominence=prominence, x_min=toe
+        )  # waves break on the beach
+        if onset is None:
+            breaking = [c for c in crests if c.u >= onset_ratio * c.celerity]
+            if not breaking:
+                continue
+            crest = breaking[0]
+            onset = BreakingResult(True, t, crest.x, crest.depth, crest.eta - crest.trough)
+            tracked = (t, crest.x, crest.celerity)
+        else:
             if t > onset.time + period:
                 break
-            length = overturning_length(pos, body, spacing, gap=gap, y_min=depth)
-            onset.overhang = max(onset.overhang, length)
-            omega = front_angular_velocity(
-                pos, vel, body, crest_x=xc, half_width=1.5 * max(onset.height, 2 * spacing), still_level=depth
-            )
-            if t_prev is not None:
-                angle -= omega * (t - t_prev)
-                onset.rotation = max(onset.rotation, angle)
-            t_prev = t
+            t0, x0, c0 = tracked
+            predicted = x0 + c0 * (t - t0)
+            # a crest moves shoreward at up to about its celerity (slower as it shoals): look between where it was
+            # and twice as far as predicted, and take the crest nearest to the prediction
+            near = [c for c in crests if x0 - 3.0 * spacing <= c.x <= x0 + 2.0 * (predicted - x0) + 3.0 * spacing]
+            if near:
+                crest = min(near, key=lambda c: abs(c.x - predicted))
+                tracked = (t, crest.x, crest.celerity)
+            else:  # the crest has collapsed into a bore: follow it at its last celerity
+                tracked = (t, predicted, c0)
+        length = overturning_length(pos, body, spacing, gap=gap, y_min=depth)
+        onset.overhang = max(onset.overhang, length)
+        omega = front_angular_velocity(
+            pos, vel, body, crest_x=tracked[1], half_width=1.5 * max(onset.height, 2 * spacing), still_level=depth
+        )
+        if t_prev is not None:
+            angle -= omega * (t - t_prev)
+            onset.rotation = max(onset.rotation, angle)
+        t_prev = t
     if onset is None:
         return BreakingResult(False)
     onset.kind = "plunging" if onset.overhang >= overhang * spacing else "spilling"
     onset.kind_rotation = "plunging" if onset.rotation >= rotation else "spilling"
     return onset
-
-
-def _surface(x, y, spacing):
-    """Top y of each column of width l0."""
-    cols = np.floor(x / spacing).astype(np.int64)
-    tops = {}
-    for c, yy in zip(cols, y, strict=True):
-        if yy > tops.get(c, -np.inf):
-            tops[c] = yy
-    return np.array(list(tops.values()))

@@ -75,6 +75,7 @@ def run_case(slope, period, *, height, depth, resolution, device=None, ramp_peri
         period=period,
         wavelength=m.wavelength,
         t_min=m.ramp_time,
+        wave_height=height,
     )
     xi = surf_similarity(slope, height, period, m.depth, p.gravity)
     wp.synchronize()
