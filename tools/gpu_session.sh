@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# One device call of a session (wheels of shared/gpu/prepare.sh already in /tmp/site), PART = tests | bench | waves:
+#   tests: the cuda variants of the tests of the kernels never run on a GPU (issues 7, 8, 9), then the 2D stage
+#          benchmark at 1e6 particles;
+#   bench: the 2D benchmark at 4e6 particles and the finer wave example (res 30), timed;
+#   waves: the breaking-mode sweep at h/l0 = SWEEP_RESOLUTION (30) with its cases side by side.
+# Each part under its own time limit; results in $OUT (8 files at most).
+set -uo pipefail
+source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
+bench() {  # dim count tag timeout
+  timeout "$4" python3 -m warp_mps bench --device cuda:0 --dim "$1" --particle-count "$2" --repeat "${REPEAT:-3}" \
+    --quiet --json "$OUT/bench_$3.json" > "$OUT/bench_$3.md" 2>&1
+  echo "bench $3 rc=$?"; grep -E "particles\*\*|bandwidth|whole step" "$OUT/bench_$3.md" | head -8
+}
+case "${PART:?PART = tests | bench | waves}" in
+  tests)
+    nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
+    timeout "${T_TESTS:-240}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
+      "$R/tests/test_thermal.py" "$R/tests/test_mafl.py" "$R/tests/test_inflow.py" "$R/tests/test_relocation.py" \
+      "$R/tests/test_pressure_options.py" "$R/tests/test_pressure_solve.py" -k "cuda" 2>&1 \
+      | tee "$OUT/pytest.log" | tail -6
+    bench 2 1000000 2d_1m "${T_BENCH:-300}"
+    ;;
+  bench)
+    bench 2 4000000 2d_4m "${T_BENCH:-330}"
+    timeout "${T_EXAMPLE:-200}" python3 "$R/examples/wave_breaking.py" --device cuda:0 --resolution "${EXAMPLE_RESOLUTION:-30}" \
+      --stage-path None --h5 /tmp/wb_fine.h5 2>&1 | tr '\r' '\n' | grep -v "^ *$" | tail -3 | tee "$OUT/example_fine.txt"
+    timeout 60 python3 "$R/tools/plot_breaking.py" /tmp/wb_fine.h5 --out "$OUT/wave_breaking_fine.png" 2>&1 | tail -2
+    ;;
+  waves)
+    timeout "${SWEEP_TIMEOUT:-540}" python3 -m warp_mps sweep wave_breaking --device cuda:0 --jobs "${JOBS:-9}" \
+      --slopes ${SLOPES:-0.05 0.1 0.3} --periods ${PERIODS:-0.8 1.2 1.6} --resolution "${SWEEP_RESOLUTION:-30}" \
+      --out "$OUT/sweep" --quiet 2> "$OUT/sweep.err" | tail -3
+    echo "sweep rc=$?"; tail -3 "$OUT/sweep.err"
+    ;;
+esac
