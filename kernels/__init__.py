@@ -48,6 +48,14 @@ from .pressure_options import (
     compute_number_density_and_rate,
     compute_particle_shift,
 )
+from .surface_tension import (
+    SurfaceTensionConstants,
+    add_laplace_pressure,
+    apply_pressure_gradient_interface,
+    compute_interface_curvature,
+    compute_interface_normal,
+    flag_outermost,
+)
 from .thermal import (
     THERMAL_ADIABATIC,
     THERMAL_FIXED,
@@ -122,4 +130,11 @@ __all__ = [
     "update_running",
     "update_solution",
     "weight",
+    # issue 9 (engineer A): surface tension
+    "SurfaceTensionConstants",
+    "add_laplace_pressure",
+    "apply_pressure_gradient_interface",
+    "compute_interface_curvature",
+    "compute_interface_normal",
+    "flag_outermost",
 ]

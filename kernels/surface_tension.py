@@ -22,7 +22,8 @@ Every kernel gathers (writes its own particle only).
 
 import warp as wp
 
-from .constants import DUMMY, FLUID, WALL
+from .constants import DUMMY, FLUID, WALL, MPSConstants
+from .weight import gradient_pair, weight
 
 wp.set_module_options({"enable_backward": False})
 
@@ -67,11 +68,13 @@ def compute_interface_normal(
     neighbor_counts: wp.array[wp.int32],
     normals: wp.array[wp.vec3],
 ):
-    """First guess of the outward unit normal of a liquid surface particle: minus the gradient of the liquid
-    colour sum_j w(r_ij) (fluid neighbours only, so a wall does not tilt it less than it must); 0 elsewhere.
-    The parabola fit refines it (its slope b)."""
+    """First guess of the outward unit normal of every fluid particle: minus the gradient of the liquid colour
+    sum_j w(r_ij) (fluid neighbours only); 0 for walls. Computed for all fluid particles, not only eq. 11's
+    surface: a surface layer compressed above n* >= beta n0 is still the interface the fit needs (measured: with
+    the flagged particles alone the fit lost its points at a compressed stretch and the drop broke up). The
+    parabola fit refines it (its slope b); deep inside it is noise, which the cone test of flag_outermost rejects."""
     i = wp.tid()
-    if not is_liquid_surface(kinds[i], free_surface[i]):
+    if kinds[i] != FLUID:
         normals[i] = wp.vec3(0.0)
         return
     xi = positions[i]
@@ -102,13 +105,13 @@ def flag_outermost(
     neighbor_counts: wp.array[wp.int32],
     outermost: wp.array[wp.uint8],
 ):
-    """outermost = 1 for a liquid surface particle with no fluid neighbour in the 45-degree cone along its
-    normal within 2 l0 (the scan-cone test of Marrone et al. 2010, simplified): the particles of the band
-    eq. 11 flags that lie on the interface itself, not a spacing below it."""
+    """outermost = 1 for a fluid particle with no fluid neighbour in the 45-degree cone along its normal within
+    2 l0 (the scan-cone test of Marrone et al. 2010, simplified): the particles on the interface itself, not the
+    ones a spacing below it that eq. 11 flags too."""
     i = wp.tid()
     outermost[i] = wp.uint8(0)
     n = guess_normals[i]
-    if not is_liquid_surface(kinds[i], free_surface[i]) or wp.length(n) == 0.0:
+    if kinds[i] != FLUID or wp.length(n) == 0.0:
         return
     t = wp.vec3(-n[1], n[0], 0.0)
     xi = positions[i]
@@ -136,13 +139,16 @@ def compute_interface_curvature(
     curvature: wp.array[float],
     normals: wp.array[wp.vec3],
     contact: wp.array[wp.uint8],
+    fitted: wp.array[wp.uint8],
 ):
     """kappa [1/m] of the interface at each liquid surface particle (module docstring: parabola fit, offset to
-    the interface, contact-angle arc near walls), the refined outward normal, and contact = 1 where the arc was
-    used. 0 / zero vector / 0 for every other particle."""
+    the interface, contact-angle arc near walls), the refined outward normal, contact = 1 where the arc was
+    used, fitted = 1 where kappa was found (too few outermost neighbours: 0, and the smoothing fills it in).
+    0 / zero vector / 0 for every other particle."""
     i = wp.tid()
     curvature[i] = 0.0
     contact[i] = wp.uint8(0)
+    fitted[i] = wp.uint8(0)
     normals[i] = guess_normals[i]
     n = guess_normals[i]
     if not is_liquid_surface(kinds[i], free_surface[i]) or wp.length(n) == 0.0:
@@ -205,6 +211,7 @@ def compute_interface_curvature(
                 kappa = (wp.dot(ns, nw) - c.cos_contact) / h
                 contact[i] = wp.uint8(1)
     curvature[i] = wp.clamp(kappa, -c.curvature_limit, c.curvature_limit)
+    fitted[i] = wp.uint8(1)
 
 
 @wp.kernel
@@ -214,137 +221,83 @@ def add_laplace_pressure(
     kinds: wp.array[wp.int8],
     free_surface: wp.array[wp.uint8],
     curvature: wp.array[float],
+    fitted: wp.array[wp.uint8],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
     surface_pressure: wp.array[float],
 ):
-    """surface_pressure_i += sigma kappa_i (Young-Laplace) at liquid surface rows, kappa averaged over the
-    surface neighbours within smoothing_radius (weight fit_weight; contact-line particles keep their own)."""
+    """surface_pressure_i += sigma kappa_i (Young-Laplace) at liquid surface rows, kappa averaged (weight
+    fit_weight) over the fitted surface neighbours within smoothing_radius and i itself where fitted. A row with
+    no fitted value in reach keeps 0: the gas pressure alone."""
     i = wp.tid()
     if not is_liquid_surface(kinds[i], free_surface[i]):
         return
-    kappa = curvature[i]
-    if c.smoothing_radius > 0.0:
+    total = float(0.0)
+    weights = float(0.0)
+    if fitted[i] != wp.uint8(0):
+        total = curvature[i]
+        weights = 1.0
+    if c.smoothing_radius > 0.0 or weights == 0.0:
+        reach = wp.max(c.smoothing_radius, c.radius)  # no own fit: the neighbours' within the fit radius
         xi = positions[i]
-        total = kappa
-        weights = float(1.0)
         for k in range(neighbor_counts[i]):
             j = neighbors[k, i]
-            if is_liquid_surface(kinds[j], free_surface[j]):
-                w = fit_weight(wp.length(positions[j] - xi), c.smoothing_radius)
+            if fitted[j] != wp.uint8(0):
+                w = fit_weight(wp.length(positions[j] - xi), reach)
                 if w > 0.0:
                     total += w * curvature[j]
                     weights += w
-        kappa = total / weights
-    surface_pressure[i] = surface_pressure[i] + c.sigma * kappa
-
-
-@wp.func
-def solve_spatial(a: wp.spatial_matrix, b: wp.spatial_vector):
-    """x with a x = b (6x6, Gaussian elimination with partial pivoting); 0 if a is singular."""
-    m = a
-    x = b
-    for col in range(6):
-        piv = col
-        best = wp.abs(m[col, col])
-        for r in range(col + 1, 6):
-            if wp.abs(m[r, col]) > best:
-                best = wp.abs(m[r, col])
-                piv = r
-        if best <= 1.0e-30:
-            return wp.spatial_vector()
-        if piv != col:
-            for k in range(6):
-                tmp = m[col, k]
-                m[col, k] = m[piv, k]
-                m[piv, k] = tmp
-            tmp2 = x[col]
-            x[col] = x[piv]
-            x[piv] = tmp2
-        for r in range(col + 1, 6):
-            f = m[r, col] / m[col, col]
-            for k in range(col, 6):
-                m[r, k] = m[r, k] - f * m[col, k]
-            x[r] = x[r] - f * x[col]
-    for cc in range(6):
-        row = 5 - cc
-        s = x[row]
-        for k in range(row + 1, 6):
-            s = s - m[row, k] * x[k]
-        x[row] = s / m[row, row]
-    return x
+    if weights > 0.0:
+        surface_pressure[i] = surface_pressure[i] + c.sigma * total / weights
 
 
 @wp.kernel
-def compute_colour(
-    positions: wp.array[wp.vec3],
-    kinds: wp.array[wp.int8],
-    neighbors: wp.array2d[wp.int32],
-    neighbor_counts: wp.array[wp.int32],
-    radius: float,
-    full_sum: float,
-    colour: wp.array[float],
-):
-    """Smoothed liquid colour C_i = sum_{j fluid, incl. i} W(r_ij) / W_lattice (1 deep in the liquid)."""
-    i = wp.tid()
-    xi = positions[i]
-    s = float(1.0)
-    for k in range(neighbor_counts[i]):
-        j = neighbors[k, i]
-        if kinds[j] == FLUID:
-            s += fit_weight(wp.length(positions[j] - xi), radius)
-    colour[i] = s / full_sum
-
-
-@wp.kernel
-def compute_level_set_curvature(
-    c: SurfaceTensionConstants,
-    positions: wp.array[wp.vec3],
+def apply_pressure_gradient_interface(
+    c: MPSConstants,
+    positions_star: wp.array[wp.vec3],
+    velocities_star: wp.array[wp.vec3],
+    pressure: wp.array[float],
     kinds: wp.array[wp.int8],
     free_surface: wp.array[wp.uint8],
-    colour: wp.array[float],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
-    curvature: wp.array[float],
-    normals: wp.array[wp.vec3],
+    time_step: wp.array[float],
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
 ):
-    """Quadratic least-squares fit of C around i: kappa of the iso-line -t.H.t/|g|, moved to C = 1/2."""
+    """kernels.correction.apply_pressure_gradient (eq. 6) with the minimum-pressure P_i replaced by P_i itself at
+    free-surface particles, when the surface carries sigma kappa.
+
+    Eq. 6's differences P_j - P_i give no force for a uniform pressure, whatever its level; the neighbourhood
+    minimum (the textbook stabiliser, kept in the interior) would make a surface particle blind to its own
+    Dirichlet value: a bump (high sigma kappa) would not be pulled back, only its neighbours pushed off, and the
+    surface roughens (measured: the drop breaks up within 6 ms). A surface particle therefore keeps P_i.
+    """
     i = wp.tid()
-    curvature[i] = 0.0
-    normals[i] = wp.vec3(0.0)
-    if not is_liquid_surface(kinds[i], free_surface[i]):
+    xi = positions_star[i]
+    vi = velocities_star[i]
+    if kinds[i] != FLUID:
+        positions[i] = xi
+        velocities[i] = vi
         return
-    xi = positions[i]
-    ci = colour[i]
-    # unknowns: dC = gx x + gy y + hxx x^2/2 + hxy x y + hyy y^2/2 (C_i itself as the constant)
-    a = wp.spatial_matrix()
-    rhs = wp.spatial_vector()
-    count = int(0)
-    for k in range(neighbor_counts[i]):
+    count = neighbor_counts[i]
+    re = c.radius_gradient
+    p_i = pressure[i]
+    if c.minimum_pressure_gradient != 0 and free_surface[i] == wp.uint8(0):
+        for k in range(count):
+            j = neighbors[k, i]
+            if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
+                p_i = wp.min(p_i, pressure[j])
+    grad = wp.vec3(0.0)
+    for k in range(count):
         j = neighbors[k, i]
-        if kinds[j] == FLUID:
-            d = positions[j] - xi
-            w = fit_weight(wp.length(d), c.radius)
+        if kinds[j] != DUMMY:
+            r_ij = positions_star[j] - xi
+            w = weight(wp.length(r_ij), re)
             if w > 0.0:
-                x = d[0]
-                y = d[1]
-                basis = wp.spatial_vector(x, y, 0.5 * x * x, x * y, 0.5 * y * y, 0.0)
-                a += wp.outer(basis, basis) * w
-                rhs += basis * (w * (colour[j] - ci))
-                count += 1
-    if count < 6:
-        return
-    a[5, 5] = 1.0
-    sol = solve_spatial(a, rhs)
-    g = wp.vec3(sol[0], sol[1], 0.0)
-    gl = wp.length(g)
-    if gl <= 0.0:
-        return
-    n = -g / gl
-    t = wp.vec3(-n[1], n[0], 0.0)
-    htt = sol[2] * t[0] * t[0] + 2.0 * sol[3] * t[0] * t[1] + sol[4] * t[1] * t[1]
-    kappa_iso = -htt / gl
-    s = (ci - 0.5) / gl  # distance from i out to the C = 1/2 line (first order)
-    kappa = kappa_iso / wp.max(1.0 + kappa_iso * s, 0.25)
-    normals[i] = n
-    curvature[i] = wp.clamp(kappa, -c.curvature_limit, c.curvature_limit)
+                grad += gradient_pair(p_i, pressure[j], r_ij, w)
+    grad = grad * (float(c.dim) / c.n0_gradient)
+    dt = time_step[0]
+    du = grad * (-dt / c.density)
+    velocities[i] = vi + du
+    positions[i] = xi + du * dt

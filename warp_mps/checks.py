@@ -14,7 +14,7 @@ import numpy as np
 
 from .params import LatticeConstants, MPSParams, ParameterError
 
-__all__ = ["MIN_INITIAL_DISTANCE_RATIO", "viscous_time_step_limit", "validate_run"]
+__all__ = ["MIN_INITIAL_DISTANCE_RATIO", "capillary_time_step_limit", "viscous_time_step_limit", "validate_run"]
 
 MIN_INITIAL_DISTANCE_RATIO = 0.5
 """Initial particles closer than this fraction of l0 are refused as overlapping (a scene built twice over the
@@ -38,6 +38,15 @@ def viscous_time_step_limit(params: MPSParams, lattice: LatticeConstants) -> flo
         return math.inf
     l0 = params.particle_spacing
     return min(VISCOUS_COURANT * l0 * l0, lattice.lambda_laplacian / (4.0 * params.dim)) / nu
+
+
+def capillary_time_step_limit(params: MPSParams) -> float:
+    """Largest dt [s] that resolves the fastest capillary wave, sqrt(rho l0^3 / (2 pi sigma)) (Brackbill, Kothe &
+    Zemach 1992, eq. 62: a wave of length 2 l0 must not travel more than l0 in one step); inf when sigma = 0."""
+    sigma = params.surface_tension
+    if sigma <= 0.0:
+        return math.inf
+    return math.sqrt(params.density * params.particle_spacing**3 / (2.0 * math.pi * sigma))
 
 
 def _check_array(name: str, value, shape: tuple, dtype_kind: str) -> np.ndarray:
@@ -114,6 +123,11 @@ def validate_run(scene, params: MPSParams, lattice: LatticeConstants, *, with_vi
                 f"{d:.3g} m; allowed: >= {MIN_INITIAL_DISTANCE_RATIO:g} particle_spacing = {limit:g} m"
             )
     dt = params.fixed_time_step
+    if dt > capillary_time_step_limit(params):
+        raise ParameterError(
+            f"fixed_time_step = {dt!r}: allowed range is (0, {capillary_time_step_limit(params):.4g}] s, the capillary "
+            f"limit sqrt(rho l0^3 / (2 pi sigma)) at surface_tension = {params.surface_tension:g} N/m (Brackbill 1992)"
+        )
     if dt > 0.0 and with_viscosity:
         dt_max = viscous_time_step_limit(params, lattice)
         if dt > dt_max:

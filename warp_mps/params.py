@@ -168,6 +168,21 @@ class MPSParams:
     particle_shifting: float = 0.0
     """A of the particle shift dr_i = -A l0^2 grad(n)_i / n0 after each step (Fickian shifting of Lind et al.
     2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
+    # -- issue 9 (engineer A): surface tension and contact angle (warp_mps.surface_tension, kernels.surface_tension).
+    # Off at surface_tension = 0: nothing is allocated or launched. 2D only.
+    surface_tension: float = 0.0
+    """sigma [N/m] of the liquid's free surface (water at 100 C: 0.0589): the Dirichlet value of a free-surface row
+    is sigma kappa (Young-Laplace, kappa > 0 where the liquid is convex); 0 = off."""
+    contact_angle: float = 90.0
+    """Static contact angle theta [deg] at wall particles, measured in the liquid (kernels.surface_tension: the
+    curvature of a contact-line particle is that of the arc meeting the wall at theta); 90 = no contact-angle
+    condition (the one-sided fit alone)."""
+    curvature_fit_radius: float = 4.0
+    """Radius / l0 of the parabola fit of the outermost surface particles that gives the curvature."""
+    curvature_smoothing_radius: float = 4.0
+    """Radius / l0 of the average of the curvature over the surface neighbours (0 = none)."""
+    contact_line_band: float = 2.0
+    """Height / l0 above the wall surface within which a surface particle's curvature is the contact-angle arc's."""
 
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
@@ -211,6 +226,17 @@ class MPSParams:
                 f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "
                 f"vanishes), dim = {self.dim}"
             )
+        # issue 9 (engineer A): surface tension
+        _check_range("surface_tension", self.surface_tension, 0.0, 10.0)
+        _check_range("contact_angle", self.contact_angle, 0.0, 180.0, open_lo=True)
+        if self.contact_angle >= 180.0:
+            raise ParameterError(f"contact_angle = {self.contact_angle!r}: allowed range is (0, 180) deg")
+        reach = self.search_radius_ratio - 2.0 * self.courant  # pairs the per-step list holds at r*
+        _check_range("curvature_fit_radius", self.curvature_fit_radius, 2.0, reach)
+        _check_range("curvature_smoothing_radius", self.curvature_smoothing_radius, 0.0, reach)
+        _check_range("contact_line_band", self.contact_line_band, 0.5, 10.0)
+        if self.surface_tension > 0.0 and self.dim != 2:
+            raise ParameterError(f"surface_tension = {self.surface_tension!r}: 2D only (the curvature fit), dim = 3")
         # issue 7
         _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
         _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)

@@ -10,7 +10,7 @@ import numpy as np
 import warp as wp
 
 from . import kernels as K
-from .checks import validate_run, viscous_time_step_limit
+from .checks import capillary_time_step_limit, validate_run, viscous_time_step_limit
 from .params import LatticeConstants, MPSParams, lattice_constants
 from .pcg import JacobiPCG
 from .pressure_options import make_quiet_constants, quiet_assembly
@@ -185,6 +185,12 @@ class MPSSolver:
             self.mafl = MAFLConvection(n, params=params, device=d)
             self._relocation_fraction = relocation_fraction(scene.relocation, params)
             self._positions_previous = wp.zeros_like(self.positions)
+        # Issue 9: surface tension sigma kappa at the free-surface rows (warp_mps.surface_tension), only when on.
+        self.surface_tension = None
+        if params.surface_tension > 0.0:
+            from .surface_tension import SurfaceTensionStage
+
+            self.surface_tension = SurfaceTensionStage(self)
         self._lower = wp.vec3(*self._to_local(scene.domain_lower))
         self._upper = wp.vec3(*self._to_local(scene.domain_upper))
         log.info(
@@ -333,6 +339,8 @@ class MPSSolver:
             dt = min(dt, viscous_time_step_limit(p, self.lattice))
         if self.thermal is not None:
             dt = min(dt, self.thermal.time_step_limit)
+        if self.surface_tension is not None:
+            dt = min(dt, capillary_time_step_limit(p))  # issue 9: capillary waves (Brackbill 1992)
         return dt
 
     def advance_to(self, target_time: float, on_step=None) -> StepStats | None:
@@ -674,6 +682,9 @@ class MPSSolver:
     def _correct(self) -> None:
         if self.params.cmps_gradient:
             self._correct_cmps()
+            return
+        if self.surface_tension is not None:
+            self.surface_tension.correct()  # eq. 6, P_i itself at the surface (kernels.surface_tension)
             return
         wp.launch(
             K.apply_pressure_gradient,

@@ -1,0 +1,317 @@
+"""Surface tension at the free surface (issue 9, item 2) and the wall contact angle (item 3).
+
+The capillary pressure jump enters the pressure Poisson equation (eq. 10) as the Dirichlet value of every liquid
+free-surface row, P_i = sigma kappa_i (Young-Laplace; the gas side at gauge 0), through
+MPSSolver.add_surface_pressure_source. kappa comes from kernels.surface_tension: a parabola fitted to the outermost
+surface particles, moved half a spacing out to the interface, averaged over the surface neighbours, and, next to
+a wall, the arc that meets it at the set contact angle. docs/boiling.md, "Interface and surface tension".
+
+The stage is graph-safe (four launches on device arrays), so the CUDA stage graphs stay on.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+from . import kernels as K
+from .kernels import surface_tension as KS
+
+__all__ = ["SurfaceTensionStage", "surface_tension_constants", "interface_curvature"]
+
+
+def surface_tension_constants(params) -> KS.SurfaceTensionConstants:
+    """The kernels' constants from MPSParams (lengths in metres)."""
+    l0 = params.particle_spacing
+    c = KS.SurfaceTensionConstants()
+    c.radius = params.curvature_fit_radius * l0
+    c.offset = 0.5 * l0
+    c.sigma = params.surface_tension
+    c.curvature_limit = 1.0 / l0  # a radius below one spacing is not resolved; caps a fit over a stray cluster
+    c.contact_enabled = int(params.contact_angle != 90.0)
+    c.cos_contact = math.cos(math.radians(params.contact_angle))
+    c.contact_band = params.contact_line_band * l0
+    c.wall_offset = 0.5 * l0
+    c.smoothing_radius = params.curvature_smoothing_radius * l0
+    return c
+
+
+class SurfaceTensionStage:
+    """sigma kappa into MPSSolver.surface_pressure each step, after free-surface detection (r*, n* current)."""
+
+    def __init__(self, solver):
+        self.solver = solver
+        n, d = solver.particle_count, solver.device
+        self.constants = surface_tension_constants(solver.params)
+        self.guess_normals = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.normals = wp.zeros(n, dtype=wp.vec3, device=d)
+        self.outermost = wp.zeros(n, dtype=wp.uint8, device=d)
+        self.curvature = wp.zeros(n, dtype=float, device=d)
+        """kappa [1/m] of the last step at liquid surface particles (before the smoothing), 0 elsewhere."""
+        self.contact = wp.zeros(n, dtype=wp.uint8, device=d)
+        """1 where the contact-angle arc set kappa."""
+        self.fitted = wp.zeros(n, dtype=wp.uint8, device=d)
+        self.surface_pressure = solver.add_surface_pressure_source(self.fill, graph_safe=True)
+
+    def fill(self) -> None:
+        s = self.solver
+        launch_curvature(
+            self.constants,
+            s.positions_star,
+            s.kinds,
+            s.free_surface,
+            s.neighbors,
+            s.neighbor_counts,
+            self.guess_normals,
+            self.outermost,
+            self.curvature,
+            self.normals,
+            self.contact,
+            self.fitted,
+            device=s.device,
+        )
+        wp.launch(
+            KS.add_laplace_pressure,
+            dim=s.particle_count,
+            inputs=[
+                self.constants,
+                s.positions_star,
+                s.kinds,
+                s.free_surface,
+                self.curvature,
+                self.fitted,
+                s.neighbors,
+                s.neighbor_counts,
+            ],
+            outputs=[self.surface_pressure],
+            device=s.device,
+        )
+
+    def correct(self) -> None:
+        """The correction stage (eq. 6) with P_i kept at surface particles (kernels.surface_tension)."""
+        s = self.solver
+        wp.launch(
+            KS.apply_pressure_gradient_interface,
+            dim=s.particle_count,
+            inputs=[
+                s.constants,
+                s.positions_star,
+                s.velocities_star,
+                s.pressure,
+                s.kinds,
+                s.free_surface,
+                s.neighbors,
+                s.neighbor_counts,
+                s._time_step,
+            ],
+            outputs=[s.positions, s.velocities],
+            device=s.device,
+        )
+
+
+def launch_curvature(
+    c,
+    positions,
+    kinds,
+    free_surface,
+    neighbors,
+    counts,
+    guess_normals,
+    outermost,
+    curvature,
+    normals,
+    contact,
+    fitted,
+    device,
+) -> None:
+    """The three curvature kernels in order: normal guess, outermost-particle flags, fit (kernels.surface_tension)."""
+    n = len(kinds)
+    wp.launch(
+        KS.compute_interface_normal,
+        dim=n,
+        inputs=[c, positions, kinds, free_surface, neighbors, counts],
+        outputs=[guess_normals],
+        device=device,
+    )
+    wp.launch(
+        KS.flag_outermost,
+        dim=n,
+        inputs=[c, positions, kinds, free_surface, guess_normals, neighbors, counts],
+        outputs=[outermost],
+        device=device,
+    )
+    wp.launch(
+        KS.compute_interface_curvature,
+        dim=n,
+        inputs=[c, positions, kinds, free_surface, guess_normals, outermost, neighbors, counts],
+        outputs=[curvature, normals, contact, fitted],
+        device=device,
+    )
+
+
+def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, device: str | None = None) -> dict:
+    """Curvature of a particle set's free surface as the solver sees it (number density eq. 5, eq. 11 flags,
+    the fit), for tests and tools: a dict of host arrays 'free_surface' (bool), 'curvature' [1/m] (fit),
+    'smoothed' [1/m] (the value sigma kappa / sigma the solver would impose), 'normals', 'outermost', 'contact'.
+
+    Args:
+        positions: (N, 3) [m], z = 0 (2D).
+        kinds: (N,) int8 (0 fluid, 1 wall, 2 dummy).
+        params: MPSParams (spacing, radii, beta, curvature options; surface_tension may be 0 here).
+    """
+    from .params import lattice_constants
+
+    device = wp.get_device(device)
+    lat = lattice_constants(params)
+    l0 = params.particle_spacing
+    x = np.asarray(positions, dtype=np.float64)
+    n = len(x)
+    radius = params.search_radius_ratio * l0
+    pos = wp.array(x.astype(np.float32), dtype=wp.vec3, device=device)
+    extent = x.max(axis=0) - x.min(axis=0)
+    dims = [int(min(max(math.ceil(e / radius) + 1, 3), 256)) for e in extent]
+    dims[2] = 1
+    grid = wp.HashGrid(*dims, device=device)
+    grid.build(pos, radius)
+    slots = int(math.ceil(lat.neighbor_count_search * params.neighbor_capacity_factor))
+    neighbors = wp.zeros((slots, n), dtype=wp.int32, device=device)
+    counts = wp.zeros(n, dtype=wp.int32, device=device)
+    overflow = wp.zeros(1, dtype=wp.int32, device=device)
+    wp.launch(
+        K.build_neighbor_list,
+        dim=n,
+        inputs=[grid.id, pos, radius, slots],
+        outputs=[neighbors, counts, overflow],
+        device=device,
+    )
+    kinds_w = wp.array(np.asarray(kinds, dtype=np.int8), dtype=wp.int8, device=device)
+    number_density = wp.zeros(n, dtype=float, device=device)
+    wp.launch(
+        K.compute_number_density,
+        dim=n,
+        inputs=[pos, neighbors, counts, params.radius_number_density * l0],
+        outputs=[number_density],
+        device=device,
+    )
+    flags = (number_density.numpy() < params.surface_threshold * lat.n0_number_density) & (np.asarray(kinds) != 2)
+    free_surface = wp.array(flags.astype(np.uint8), dtype=wp.uint8, device=device)
+    c = surface_tension_constants(params)
+    c.sigma = 1.0  # the 'smoothed' output is then kappa itself
+    out = {name: wp.zeros(n, dtype=t, device=device) for name, t in [("guess", wp.vec3), ("normals", wp.vec3)]}
+    outermost = wp.zeros(n, dtype=wp.uint8, device=device)
+    curvature = wp.zeros(n, dtype=float, device=device)
+    contact = wp.zeros(n, dtype=wp.uint8, device=device)
+    fitted = wp.zeros(n, dtype=wp.uint8, device=device)
+    launch_curvature(
+        c,
+        pos,
+        kinds_w,
+        free_surface,
+        neighbors,
+        counts,
+        out["guess"],
+        outermost,
+        curvature,
+        out["normals"],
+        contact,
+        fitted,
+        device=device,
+    )
+    smoothed = wp.zeros(n, dtype=float, device=device)
+    wp.launch(
+        KS.add_laplace_pressure,
+        dim=n,
+        inputs=[c, pos, kinds_w, free_surface, curvature, fitted, neighbors, counts],
+        outputs=[smoothed],
+        device=device,
+    )
+    wp.synchronize_device(device)
+    liquid_surface = flags & (np.asarray(kinds) == 0)
+    return {
+        "free_surface": liquid_surface,
+        "curvature": curvature.numpy().copy(),
+        "smoothed": smoothed.numpy().copy(),
+        "normals": out["normals"].numpy().copy(),
+        "outermost": outermost.numpy().astype(bool),
+        "contact": contact.numpy().astype(bool),
+        "fitted": fitted.numpy().astype(bool),
+    }
+
+
+def _scene(name, params, fluid_xy, walls_xy, wall_kinds, options, info):
+    from .scenes import Scene
+
+    l0 = params.particle_spacing
+    xy = np.concatenate([fluid_xy, walls_xy]) if len(walls_xy) else fluid_xy
+    kinds = np.concatenate([np.zeros(len(fluid_xy), np.int8), wall_kinds]).astype(np.int8)
+    positions = np.zeros((len(xy), 3), np.float32)
+    positions[:, :2] = xy
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    span = float((hi - lo).max())
+    lower = np.array([lo[0] - span, lo[1] - span, -l0])
+    upper = np.array([hi[0] + span, hi[1] + span, l0])
+    return Scene(
+        name=name,
+        dim=2,
+        positions=positions,
+        velocities=np.zeros_like(positions),
+        kinds=kinds,
+        domain_lower=lower,
+        domain_upper=upper,
+        physics=frozenset({"viscosity"}),  # zero gravity
+        options=options,
+        info=info,
+    )
+
+
+def static_drop(params, radius: float):
+    """A 2D drop of `radius` [m] at rest in zero gravity, no walls: the lattice cells (k + 1/2) l0 whose centres lie
+    inside the circle (so its area N l0^2 is pi R^2 to the lattice's resolution). The Laplace test (issue 9, item 2):
+    inside pressure sigma / R."""
+    l0 = params.particle_spacing
+    m = int(math.ceil(radius / l0)) + 1
+    ix = (np.arange(-m, m) + 0.5) * l0
+    gx, gy = np.meshgrid(ix, ix, indexing="ij")
+    xy = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < radius]
+    area_radius = math.sqrt(len(xy) / math.pi) * l0
+    return _scene(
+        "static_drop",
+        params,
+        xy,
+        np.zeros((0, 2)),
+        np.zeros(0, np.int8),
+        None,
+        {"radius": float(radius), "area_radius": area_radius},
+    )
+
+
+def sessile_drop(params, radius: float, *, wall_width: float | None = None):
+    """A 2D half-disc drop of `radius` [m] (contact angle 90 deg) on a flat wall at y = 0, zero gravity: the wall is
+    ceil(max r_e / l0) lattice layers below y = 0 (the first one `wall`, the rest `dummy`, as the tank scenes), of
+    width wall_width (default 8 R), centred under the drop. The contact-angle test (issue 9, item 3)."""
+    l0 = params.particle_spacing
+    m = int(math.ceil(radius / l0)) + 1
+    ix = (np.arange(-m, m) + 0.5) * l0
+    iy = (np.arange(0, m) + 0.5) * l0
+    gx, gy = np.meshgrid(ix, iy, indexing="ij")
+    xy = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < radius]
+    layers = int(math.ceil(max(params.radius_number_density, params.radius_gradient, params.radius_laplacian)))
+    half = int(math.ceil((wall_width if wall_width is not None else 8.0 * radius) / (2.0 * l0)))
+    wx = (np.arange(-half, half) + 0.5) * l0
+    wy = -(np.arange(layers) + 0.5) * l0
+    wgx, wgy = np.meshgrid(wx, wy, indexing="ij")
+    walls = np.stack([wgx.ravel(), wgy.ravel()], axis=1)
+    wall_kinds = np.where(np.isclose(walls[:, 1], -0.5 * l0), 1, 2).astype(np.int8)
+    return _scene(
+        "sessile_drop",
+        params,
+        xy,
+        walls,
+        wall_kinds,
+        None,
+        {"radius": float(radius), "wall_layers": layers, "area": float(len(xy) * l0 * l0)},
+    )
