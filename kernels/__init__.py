@@ -54,6 +54,7 @@ from .surface_tension import (
     apply_pressure_gradient_interface,
     compute_interface_curvature,
     compute_interface_normal,
+    compute_turning_curvature,
     flag_outermost,
 )
 from .thermal import (
@@ -136,5 +137,6 @@ __all__ = [
     "apply_pressure_gradient_interface",
     "compute_interface_curvature",
     "compute_interface_normal",
+    "compute_turning_curvature",
     "flag_outermost",
 ]

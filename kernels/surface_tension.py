@@ -215,6 +215,69 @@ def compute_interface_curvature(
 
 
 @wp.kernel
+def compute_turning_curvature(
+    c: SurfaceTensionConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    guess_normals: wp.array[wp.vec3],
+    outermost: wp.array[wp.uint8],
+    contact: wp.array[wp.uint8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    curvature: wp.array[float],
+    fitted: wp.array[wp.uint8],
+):
+    """kappa = d(theta)/ds at liquid surface particles away from walls: the least-squares slope of the turning
+    angle of the colour normal, theta_j - theta_i, against the arc length s_j = (x_j - x_i).t_i over the surface
+    neighbours (eq. 11 flags or outermost) within the fit radius, the normal-divergence curvature of the
+    continuum-surface-force model (Brackbill, Kothe & Zemach 1992, kappa = -div(n)) taken along the surface,
+    then moved out to the interface as kappa / (1 + delta kappa). Linear in the normals: the steps of a
+    lattice surface average out (module docstring; docs/boiling.md gives its lattice errors). Contact-line
+    particles (contact = 1) keep the arc's kappa of compute_interface_curvature."""
+    i = wp.tid()
+    if contact[i] != wp.uint8(0):
+        return
+    curvature[i] = 0.0
+    fitted[i] = wp.uint8(0)
+    n = guess_normals[i]
+    if not is_liquid_surface(kinds[i], free_surface[i]) or wp.length(n) == 0.0:
+        return
+    t = wp.vec3(-n[1], n[0], 0.0)
+    xi = positions[i]
+    # weighted linear regression theta = a + kappa s, with i itself at (0, 0), weight 1
+    sw = float(1.0)
+    ss = float(0.0)
+    sss = float(0.0)
+    sa = float(0.0)
+    ssa = float(0.0)
+    used = int(1)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] == FLUID and (free_surface[j] != wp.uint8(0) or outermost[j] != wp.uint8(0)):
+            nj = guess_normals[j]
+            if wp.dot(nj, n) > 0.5:  # the same side of the liquid (not the far face of a thin sheet)
+                d = positions[j] - xi
+                w = fit_weight(wp.length(d), c.radius)
+                if w > 0.0:
+                    s = wp.dot(d, t)
+                    a = wp.atan2(wp.dot(nj, t), wp.dot(nj, n))
+                    sw += w
+                    ss += w * s
+                    sss += w * s * s
+                    sa += w * a
+                    ssa += w * s * a
+                    used += 1
+    det = sw * sss - ss * ss
+    if used < 3 or det <= 1.0e-6 * sw * sss:
+        return  # no spread along the surface: no slope (the smoothing fills the value in)
+    kappa = (sw * ssa - ss * sa) / det
+    kappa = kappa / wp.max(1.0 + c.offset * kappa, 0.25)
+    curvature[i] = wp.clamp(kappa, -c.curvature_limit, c.curvature_limit)
+    fitted[i] = wp.uint8(1)
+
+
+@wp.kernel
 def add_laplace_pressure(
     c: SurfaceTensionConstants,
     positions: wp.array[wp.vec3],

@@ -126,7 +126,8 @@ def launch_curvature(
     fitted,
     device,
 ) -> None:
-    """The three curvature kernels in order: normal guess, outermost-particle flags, fit (kernels.surface_tension)."""
+    """The curvature kernels in order (kernels.surface_tension): colour normals, outermost flags, the parabola fit
+    (normals; the contact-angle arc near walls), the turning-angle curvature elsewhere."""
     n = len(kinds)
     wp.launch(
         KS.compute_interface_normal,
@@ -147,6 +148,13 @@ def launch_curvature(
         dim=n,
         inputs=[c, positions, kinds, free_surface, guess_normals, outermost, neighbors, counts],
         outputs=[curvature, normals, contact, fitted],
+        device=device,
+    )
+    wp.launch(
+        KS.compute_turning_curvature,
+        dim=n,
+        inputs=[c, positions, kinds, free_surface, guess_normals, outermost, contact, neighbors, counts],
+        outputs=[curvature, fitted],
         device=device,
     )
 
