@@ -52,10 +52,10 @@ from .surface_tension import (
     SurfaceTensionConstants,
     add_laplace_pressure,
     apply_pressure_gradient_interface,
-    compute_interface_curvature,
     compute_interface_normal,
     compute_turning_curvature,
     flag_outermost,
+    impose_contact_angle,
 )
 from .thermal import (
     THERMAL_ADIABATIC,
@@ -135,8 +135,8 @@ __all__ = [
     "SurfaceTensionConstants",
     "add_laplace_pressure",
     "apply_pressure_gradient_interface",
-    "compute_interface_curvature",
     "compute_interface_normal",
     "compute_turning_curvature",
     "flag_outermost",
+    "impose_contact_angle",
 ]

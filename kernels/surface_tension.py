@@ -1,20 +1,24 @@
 """Interface curvature of the free surface and the Laplace pressure sigma kappa (issue 9), 2D.
 
-Curvature: a weighted least-squares parabola fitted to the free-surface particles around each one, in the
-frame of its normal (the local height-function fit of interface-tracking methods, e.g. Cummins, Francois &
-Kothe 2005; used for particle surfaces by, among others, Zhang 2010's MPS surface tension):
-    eta(xi) = a + b xi + c xi^2,  kappa_fit = -2 c / (1 + b^2)^(3/2)
-(kappa > 0 where the liquid is convex). The outermost particle centres lie half a spacing inside the interface
-(a lattice fills cells whose centres are (k + 1/2) l0 from its edge, as the scenes' walls), so the interface is
-the curve parallel to the fit at delta = l0 / 2 outward, whose curvature is kappa_fit / (1 + delta kappa_fit).
+Normals: minus the gradient of a colour sum_j w(r_ij) over fluid neighbours (walls at half weight), the
+smoothed-colour normal of the continuum-surface-force model (Brackbill, Kothe & Zemach 1992, "CSF").
 
-Contact angle (wall adhesion): at a surface particle whose interface point x_s lies within a band of a wall,
-the curvature is that of the circular arc through x_s, with the particle's normal n_s there, that meets the
-wall at the set angle theta (measured in the liquid). A circle has n_s = kappa (x - c), so along it
-n_s . n_w = kappa h(x) + cos(theta), h the height above the wall: kappa = (n_s . n_w - cos theta) / h. This is
-exact for a cap at equilibrium (every particle sees kappa = 1/R) and, away from it, turns the unbalanced Young
-force sigma (cos theta_actual - cos theta) into a pressure at the contact line (as the wall-adhesion normal of
-Brackbill, Kothe & Zemach 1992 does for CSF).
+Curvature: kappa = -div(n) taken along the surface, i.e. d(theta)/ds, the rate at which the normal turns with
+arc length: the least-squares slope of theta_j - theta_i against s_j = (x_j - x_i).t_i over the surface
+neighbours within the fit radius (kappa > 0 where the liquid is convex). It is linear in the normals, so the
+one-spacing steps of a lattice surface average out instead of biasing it (a parabola fitted to the particle
+positions was tried first: +9 % mean error at R = 32 l0 and a non-zero mean on tilted flat lattice surfaces,
+docs/boiling.md). The outermost particle centres lie half a spacing inside the interface (a lattice fills the
+cells whose centres are (k + 1/2) l0 from its edge, like the scenes' walls), so kappa is moved to the interface,
+the parallel curve at delta = l0/2 outward: kappa / (1 + delta kappa).
+
+Contact angle (wall adhesion, Brackbill et al. 1992, section 2.3): at a surface particle within a band of a
+wall the normal is not measured but set to the contact angle theta (in the liquid),
+    n = n_w cos(theta) + t_w sin(theta),
+n_w the wall normal (into the fluid) and t_w the wall tangent pointing out of the liquid; the turning-angle
+curvature of its neighbours then sees the bend between the measured interface and the set angle: a drop
+steeper than theta gets kappa < 0 at its foot (low pressure, it spreads), a flatter one kappa > 0. At
+equilibrium the set and measured normals agree and kappa = 1/R up to the contact line.
 
 The Dirichlet value of a surface row is then P_i = sigma kappa_i (Young-Laplace), added to surface_pressure.
 Every kernel gathers (writes its own particle only).
@@ -30,15 +34,16 @@ wp.set_module_options({"enable_backward": False})
 
 @wp.struct
 class SurfaceTensionConstants:
-    """Constants of the curvature fit and the Laplace pressure (warp_mps.surface_tension fills them)."""
+    """Constants of the curvature and the Laplace pressure (warp_mps.surface_tension fills them)."""
 
-    radius: float  # fit radius [m]: surface neighbours within it enter the parabola fit
+    radius: float  # fit radius [m]: colour normal and turning-angle fit
     offset: float  # delta [m]: the interface lies this far outside the outermost particle centres (l0 / 2)
     sigma: float  # surface tension [N/m]
     curvature_limit: float  # |kappa| cap [1/m] (a fit over too few points must not blow the pressure up)
-    contact_enabled: int  # 1: the contact-angle arc at particles near a wall
+    contact_enabled: int  # 1: the contact-angle normal at particles near a wall
     cos_contact: float  # cos(theta) of the set contact angle
-    contact_band: float  # [m] interface points closer than this to the wall surface use the arc
+    sin_contact: float  # sin(theta)
+    contact_band: float  # [m] particles closer than this to the wall surface take the contact-angle normal
     wall_offset: float  # [m] the wall surface lies this far outside the wall particles' centres (l0 / 2)
     smoothing_radius: float  # [m] radius of the curvature average over surface neighbours (0 = none)
 
@@ -68,11 +73,12 @@ def compute_interface_normal(
     neighbor_counts: wp.array[wp.int32],
     normals: wp.array[wp.vec3],
 ):
-    """First guess of the outward unit normal of every fluid particle: minus the gradient of the liquid colour
-    sum_j w(r_ij) (fluid neighbours only); 0 for walls. Computed for all fluid particles, not only eq. 11's
-    surface: a surface layer compressed above n* >= beta n0 is still the interface the fit needs (measured: with
-    the flagged particles alone the fit lost its points at a compressed stretch and the drop broke up). The
-    parabola fit refines it (its slope b); deep inside it is noise, which the cone test of flag_outermost rejects."""
+    """Outward unit normal of every fluid particle: minus the gradient of the colour sum_j w(r_ij), fluid
+    neighbours with weight 1 and wall or dummy ones 1/2; 0 for walls. Counted as gas, a wall would tilt the
+    normal of a contact-line particle into the wall (measured: 40 deg at a 90 deg contact); counted as liquid,
+    away from it. Computed for all fluid particles, not only eq. 11's surface: a surface layer compressed to
+    n* >= beta n0 is still the interface the curvature needs (measured: without it the fits lost their points
+    at a compressed stretch and the drop broke up). Deep inside it is noise, which flag_outermost rejects."""
     i = wp.tid()
     if kinds[i] != FLUID:
         normals[i] = wp.vec3(0.0)
@@ -81,12 +87,14 @@ def compute_interface_normal(
     g = wp.vec3(0.0)
     for k in range(neighbor_counts[i]):
         j = neighbors[k, i]
-        if kinds[j] == FLUID:
-            d = positions[j] - xi
-            r = wp.length(d)
-            w = fit_weight(r, c.radius)
-            if w > 0.0 and r > 0.0:
+        d = positions[j] - xi
+        r = wp.length(d)
+        w = fit_weight(r, c.radius)
+        if w > 0.0 and r > 0.0:
+            if kinds[j] == FLUID:
                 g += d * (w / r)
+            else:
+                g += d * (0.5 * w / r)  # a wall counts half: neither gas (normal into it) nor liquid
     length = wp.length(g)
     if length > 0.0:
         normals[i] = -g / length
@@ -105,9 +113,9 @@ def flag_outermost(
     neighbor_counts: wp.array[wp.int32],
     outermost: wp.array[wp.uint8],
 ):
-    """outermost = 1 for a fluid particle with no fluid neighbour in the 45-degree cone along its normal within
-    2 l0 (the scan-cone test of Marrone et al. 2010, simplified): the particles on the interface itself, not the
-    ones a spacing below it that eq. 11 flags too."""
+    """outermost = 1 for a fluid particle with no neighbour (fluid or wall) in the 45-degree cone along its
+    normal within 2 l0 (the scan-cone test of Marrone et al. 2010, simplified): the particles on the interface
+    itself, not the ones a spacing below it that eq. 11 flags too."""
     i = wp.tid()
     outermost[i] = wp.uint8(0)
     n = guess_normals[i]
@@ -118,100 +126,74 @@ def flag_outermost(
     l0 = 2.0 * c.offset
     for k in range(neighbor_counts[i]):
         j = neighbors[k, i]
-        if kinds[j] == FLUID:
-            d = positions[j] - xi
-            e = wp.dot(d, n)
-            if e > 0.35 * l0 and e < 2.0 * l0 and wp.abs(wp.dot(d, t)) < e:
-                return
+        d = positions[j] - xi
+        e = wp.dot(d, n)
+        # a wall blocks a narrower cone (27 deg): a contact-line particle, normal along the wall, stays outermost,
+        # a bottom-row particle, normal into the wall (the half-weight colour), does not
+        spread = 1.0
+        if kinds[j] != FLUID:
+            spread = 0.5
+        if e > 0.35 * l0 and e < 2.0 * l0 and wp.abs(wp.dot(d, t)) < spread * e:
+            return  # a fluid or wall particle ahead: not on the liquid-gas interface
     outermost[i] = wp.uint8(1)
 
 
 @wp.kernel
-def compute_interface_curvature(
+def impose_contact_angle(
     c: SurfaceTensionConstants,
     positions: wp.array[wp.vec3],
     kinds: wp.array[wp.int8],
     free_surface: wp.array[wp.uint8],
-    guess_normals: wp.array[wp.vec3],
     outermost: wp.array[wp.uint8],
+    guess_normals: wp.array[wp.vec3],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
-    curvature: wp.array[float],
     normals: wp.array[wp.vec3],
     contact: wp.array[wp.uint8],
-    fitted: wp.array[wp.uint8],
 ):
-    """kappa [1/m] of the interface at each liquid surface particle (module docstring: parabola fit, offset to
-    the interface, contact-angle arc near walls), the refined outward normal, contact = 1 where the arc was
-    used, fitted = 1 where kappa was found (too few outermost neighbours: 0, and the smoothing fills it in).
-    0 / zero vector / 0 for every other particle."""
+    """normals = guess_normals, except at surface particles (eq. 11 flags or outermost) within contact_band of a
+    wall surface, which take n_w cos(theta) + t_w sin(theta) (module docstring) and contact = 1. The wall normal
+    is the direction from the wall and dummy neighbours to i, the height the distance to the nearest wall
+    particle along it less wall_offset."""
     i = wp.tid()
-    curvature[i] = 0.0
-    contact[i] = wp.uint8(0)
-    fitted[i] = wp.uint8(0)
-    normals[i] = guess_normals[i]
     n = guess_normals[i]
-    if not is_liquid_surface(kinds[i], free_surface[i]) or wp.length(n) == 0.0:
+    normals[i] = n
+    contact[i] = wp.uint8(0)
+    if c.contact_enabled == 0 or kinds[i] != FLUID or wp.length(n) == 0.0:
         return
-    t = wp.vec3(-n[1], n[0], 0.0)
+    if free_surface[i] == wp.uint8(0) and outermost[i] == wp.uint8(0):
+        return
     xi = positions[i]
-    # weighted normal equations of eta = a + b xi + c xi^2 over the surface neighbours and i itself
-    m = wp.mat33(0.0)
-    v = wp.vec3(0.0)
-    used = int(0)
-    if outermost[i] != wp.uint8(0):
-        m += wp.outer(wp.vec3(1.0, 0.0, 0.0), wp.vec3(1.0, 0.0, 0.0))  # i at (0, 0), weight 1
-        used = 1
+    gw = wp.vec3(0.0)
     for k in range(neighbor_counts[i]):
         j = neighbors[k, i]
-        if outermost[j] != wp.uint8(0):
-            d = positions[j] - xi
-            w = fit_weight(wp.length(d), c.radius)
-            if w > 0.0:
-                s = wp.dot(d, t)
-                e = wp.dot(d, n)
-                basis = wp.vec3(1.0, s, s * s)
-                m += wp.outer(basis, basis) * w
-                v += basis * (w * e)
-                used += 1
-    if used < 4:  # a parabola needs three points and a spare; an isolated droplet keeps kappa = 0
+        if kinds[j] == WALL or kinds[j] == DUMMY:
+            d = xi - positions[j]
+            r = wp.length(d)
+            w = fit_weight(r, c.radius)
+            if w > 0.0 and r > 0.0:
+                gw += d * (w / r)
+    if wp.length(gw) == 0.0:
         return
-    # scale-free conditioning test on the xi^2 moment (all points nearly at one xi: no curvature information)
-    if wp.determinant(m) <= 1.0e-6 * m[0, 0] * m[1, 1] * m[2, 2]:
+    nw = wp.normalize(gw)
+    h = float(1.0e30)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] == WALL:
+            h = wp.min(h, wp.dot(xi - positions[j], nw) - c.wall_offset)
+    if h >= c.contact_band:
         return
-    coef = wp.inverse(m) * v
-    b = coef[1]
-    q = 1.0 + b * b
-    kappa_fit = -2.0 * coef[2] / (q * wp.sqrt(q))
-    ns = (n - t * b) / wp.sqrt(q)  # outward normal of the fitted curve at xi = 0
-    normals[i] = ns
-    # the parallel curve delta outward (guard 1 + delta kappa > 0: a fit radius below delta is no curve)
-    kappa = kappa_fit / wp.max(1.0 + c.offset * kappa_fit, 0.25)
-    if c.contact_enabled != 0:
-        # wall normal from the wall and dummy neighbours (into the fluid), height from the nearest wall particle
-        gw = wp.vec3(0.0)
-        for k in range(neighbor_counts[i]):
-            j = neighbors[k, i]
-            if kinds[j] == WALL or kinds[j] == DUMMY:
-                d = xi - positions[j]
-                r = wp.length(d)
-                w = fit_weight(r, c.radius)
-                if w > 0.0 and r > 0.0:
-                    gw += d * (w / r)
-        if wp.length(gw) > 0.0:
-            nw = wp.normalize(gw)
-            xs = xi + ns * c.offset  # the interface point
-            h = float(1.0e30)
-            for k in range(neighbor_counts[i]):
-                j = neighbors[k, i]
-                if kinds[j] == WALL:
-                    h = wp.min(h, wp.dot(xs - positions[j], nw) - c.wall_offset)
-            if h < c.contact_band:
-                h = wp.max(h, c.offset)
-                kappa = (wp.dot(ns, nw) - c.cos_contact) / h
-                contact[i] = wp.uint8(1)
-    curvature[i] = wp.clamp(kappa, -c.curvature_limit, c.curvature_limit)
-    fitted[i] = wp.uint8(1)
+    # only where the interface meets the wall: a particle whose measured normal is within half the set angle of
+    # the wall normal lies on top of a film or a flat foot, not at the contact line (measured: imposing the angle
+    # there too tore a spreading drop's thin edge apart)
+    if wp.dot(n, nw) >= 0.5 * (1.0 + c.cos_contact):
+        return
+    tw = n - nw * wp.dot(n, nw)  # along the wall, out of the liquid
+    if wp.length(tw) == 0.0:
+        return  # the normal along the wall normal: a film on the wall, not a contact line
+    tw = wp.normalize(tw)
+    normals[i] = nw * c.cos_contact + tw * c.sin_contact
+    contact[i] = wp.uint8(1)
 
 
 @wp.kernel
@@ -220,27 +202,22 @@ def compute_turning_curvature(
     positions: wp.array[wp.vec3],
     kinds: wp.array[wp.int8],
     free_surface: wp.array[wp.uint8],
-    guess_normals: wp.array[wp.vec3],
+    normals: wp.array[wp.vec3],
     outermost: wp.array[wp.uint8],
-    contact: wp.array[wp.uint8],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
     curvature: wp.array[float],
     fitted: wp.array[wp.uint8],
 ):
-    """kappa = d(theta)/ds at liquid surface particles away from walls: the least-squares slope of the turning
-    angle of the colour normal, theta_j - theta_i, against the arc length s_j = (x_j - x_i).t_i over the surface
-    neighbours (eq. 11 flags or outermost) within the fit radius, the normal-divergence curvature of the
-    continuum-surface-force model (Brackbill, Kothe & Zemach 1992, kappa = -div(n)) taken along the surface,
-    then moved out to the interface as kappa / (1 + delta kappa). Linear in the normals: the steps of a
-    lattice surface average out (module docstring; docs/boiling.md gives its lattice errors). Contact-line
-    particles (contact = 1) keep the arc's kappa of compute_interface_curvature."""
+    """kappa [1/m] at liquid surface particles (eq. 11 flags): the least-squares slope of the normals' turning
+    angle theta_j - theta_i against the arc length s_j = (x_j - x_i).t_i over i and its surface neighbours
+    (flagged or outermost) within the fit radius, moved out to the interface as kappa / (1 + delta kappa)
+    (module docstring). fitted = 1 where found; a particle with no spread of neighbours along the surface keeps
+    fitted = 0 and gets the neighbours' value in add_laplace_pressure."""
     i = wp.tid()
-    if contact[i] != wp.uint8(0):
-        return
     curvature[i] = 0.0
     fitted[i] = wp.uint8(0)
-    n = guess_normals[i]
+    n = normals[i]
     if not is_liquid_surface(kinds[i], free_surface[i]) or wp.length(n) == 0.0:
         return
     t = wp.vec3(-n[1], n[0], 0.0)
@@ -255,7 +232,7 @@ def compute_turning_curvature(
     for k in range(neighbor_counts[i]):
         j = neighbors[k, i]
         if kinds[j] == FLUID and (free_surface[j] != wp.uint8(0) or outermost[j] != wp.uint8(0)):
-            nj = guess_normals[j]
+            nj = normals[j]
             if wp.dot(nj, n) > 0.5:  # the same side of the liquid (not the far face of a thin sheet)
                 d = positions[j] - xi
                 w = fit_weight(wp.length(d), c.radius)
@@ -270,7 +247,7 @@ def compute_turning_curvature(
                     used += 1
     det = sw * sss - ss * ss
     if used < 3 or det <= 1.0e-6 * sw * sss:
-        return  # no spread along the surface: no slope (the smoothing fills the value in)
+        return
     kappa = (sw * ssa - ss * sa) / det
     kappa = kappa / wp.max(1.0 + c.offset * kappa, 0.25)
     curvature[i] = wp.clamp(kappa, -c.curvature_limit, c.curvature_limit)
@@ -285,13 +262,14 @@ def add_laplace_pressure(
     free_surface: wp.array[wp.uint8],
     curvature: wp.array[float],
     fitted: wp.array[wp.uint8],
+    contact: wp.array[wp.uint8],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
     surface_pressure: wp.array[float],
 ):
     """surface_pressure_i += sigma kappa_i (Young-Laplace) at liquid surface rows, kappa averaged (weight
-    fit_weight) over the fitted surface neighbours within smoothing_radius and i itself where fitted. A row with
-    no fitted value in reach keeps 0: the gas pressure alone."""
+    fit_weight) over the fitted surface neighbours within smoothing_radius and i itself where fitted (a row
+    without its own fit takes its neighbours' within the fit radius; none in reach: 0, the gas pressure alone)."""
     i = wp.tid()
     if not is_liquid_surface(kinds[i], free_surface[i]):
         return
@@ -300,12 +278,15 @@ def add_laplace_pressure(
     if fitted[i] != wp.uint8(0):
         total = curvature[i]
         weights = 1.0
-    if c.smoothing_radius > 0.0 or weights == 0.0:
+    # contact-line particles average among themselves, the others among themselves: the wall condition stays
+    # at the wall, not smeared over the smoothing radius
+    own_contact = contact[i] != wp.uint8(0)
+    if (c.smoothing_radius > 0.0 and not own_contact) or weights == 0.0:
         reach = wp.max(c.smoothing_radius, c.radius)  # no own fit: the neighbours' within the fit radius
         xi = positions[i]
         for k in range(neighbor_counts[i]):
             j = neighbors[k, i]
-            if fitted[j] != wp.uint8(0):
+            if fitted[j] != wp.uint8(0) and (contact[j] != wp.uint8(0)) == own_contact:
                 w = fit_weight(wp.length(positions[j] - xi), reach)
                 if w > 0.0:
                     total += w * curvature[j]

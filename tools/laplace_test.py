@@ -29,6 +29,7 @@ def run(args) -> dict:
         kinematic_viscosity=args.viscosity,
         surface_tension=sigma,
         pressure_source=args.pressure_source,
+        fixed_time_step=args.dt,
     )
     scene = static_drop(p, radius)
     solver = MPSSolver(scene, p, device=args.device)
@@ -117,6 +118,7 @@ def main() -> None:
     parser.add_argument("--density", type=float, default=958.0, help="[kg/m^3] (water, 100 C)")
     parser.add_argument("--viscosity", type=float, default=3.0e-5, help="nu [m^2/s] (water at 100 C: 2.94e-7)")
     parser.add_argument("--pressure-source", default="density")
+    parser.add_argument("--dt", type=float, default=0.0, help="fixed time step [s] (0: Courant and capillary limits)")
     parser.add_argument("--end-time", type=float, default=0.02, help="[s]")
     parser.add_argument("--frame-dt", type=float, default=0.5e-3, help="[s]")
     parser.add_argument("--settle", type=float, default=5.0e-3, help="start of the averaging window [s]")

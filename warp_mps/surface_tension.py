@@ -2,9 +2,10 @@
 
 The capillary pressure jump enters the pressure Poisson equation (eq. 10) as the Dirichlet value of every liquid
 free-surface row, P_i = sigma kappa_i (Young-Laplace; the gas side at gauge 0), through
-MPSSolver.add_surface_pressure_source. kappa comes from kernels.surface_tension: a parabola fitted to the outermost
-surface particles, moved half a spacing out to the interface, averaged over the surface neighbours, and, next to
-a wall, the arc that meets it at the set contact angle. docs/boiling.md, "Interface and surface tension".
+MPSSolver.add_surface_pressure_source. kappa comes from kernels.surface_tension: the rate at which the colour normal
+turns along the surface, moved half a spacing out to the interface and averaged over the surface neighbours; next
+to a wall the normal is set to the contact angle (wall adhesion, Brackbill et al. 1992). docs/boiling.md,
+"Interface and surface tension".
 
 The stage is graph-safe (four launches on device arrays), so the CUDA stage graphs stay on.
 """
@@ -32,6 +33,7 @@ def surface_tension_constants(params) -> KS.SurfaceTensionConstants:
     c.curvature_limit = 1.0 / l0  # a radius below one spacing is not resolved; caps a fit over a stray cluster
     c.contact_enabled = int(params.contact_angle != 90.0)
     c.cos_contact = math.cos(math.radians(params.contact_angle))
+    c.sin_contact = math.sin(math.radians(params.contact_angle))
     c.contact_band = params.contact_line_band * l0
     c.wall_offset = 0.5 * l0
     c.smoothing_radius = params.curvature_smoothing_radius * l0
@@ -66,9 +68,9 @@ class SurfaceTensionStage:
             s.neighbor_counts,
             self.guess_normals,
             self.outermost,
-            self.curvature,
             self.normals,
             self.contact,
+            self.curvature,
             self.fitted,
             device=s.device,
         )
@@ -82,6 +84,7 @@ class SurfaceTensionStage:
                 s.free_surface,
                 self.curvature,
                 self.fitted,
+                self.contact,
                 s.neighbors,
                 s.neighbor_counts,
             ],
@@ -120,14 +123,14 @@ def launch_curvature(
     counts,
     guess_normals,
     outermost,
-    curvature,
     normals,
     contact,
+    curvature,
     fitted,
     device,
 ) -> None:
-    """The curvature kernels in order (kernels.surface_tension): colour normals, outermost flags, the parabola fit
-    (normals; the contact-angle arc near walls), the turning-angle curvature elsewhere."""
+    """The curvature kernels in order (kernels.surface_tension): colour normals, outermost flags, the
+    contact-angle normals near walls, the turning-angle curvature."""
     n = len(kinds)
     wp.launch(
         KS.compute_interface_normal,
@@ -144,16 +147,16 @@ def launch_curvature(
         device=device,
     )
     wp.launch(
-        KS.compute_interface_curvature,
+        KS.impose_contact_angle,
         dim=n,
-        inputs=[c, positions, kinds, free_surface, guess_normals, outermost, neighbors, counts],
-        outputs=[curvature, normals, contact, fitted],
+        inputs=[c, positions, kinds, free_surface, outermost, guess_normals, neighbors, counts],
+        outputs=[normals, contact],
         device=device,
     )
     wp.launch(
         KS.compute_turning_curvature,
         dim=n,
-        inputs=[c, positions, kinds, free_surface, guess_normals, outermost, contact, neighbors, counts],
+        inputs=[c, positions, kinds, free_surface, normals, outermost, neighbors, counts],
         outputs=[curvature, fitted],
         device=device,
     )
@@ -221,9 +224,9 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
         counts,
         out["guess"],
         outermost,
-        curvature,
         out["normals"],
         contact,
+        curvature,
         fitted,
         device=device,
     )
@@ -231,7 +234,7 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
     wp.launch(
         KS.add_laplace_pressure,
         dim=n,
-        inputs=[c, pos, kinds_w, free_surface, curvature, fitted, neighbors, counts],
+        inputs=[c, pos, kinds_w, free_surface, curvature, fitted, contact, neighbors, counts],
         outputs=[smoothed],
         device=device,
     )
