@@ -52,13 +52,21 @@ def measure(solver) -> dict:
     l0 = solver.params.particle_spacing
     snap = solver.snapshot()
     fluid = snap["kinds"] == 0
-    x = snap["positions"][fluid, :2].astype(np.float64)
+    x_all = snap["positions"][:, :2].astype(np.float64)
+    from scipy.spatial import cKDTree
+
+    counts = np.array([len(c) for c in cKDTree(x_all[fluid]).query_ball_point(x_all[fluid], 2.1 * l0)]) - 1
+    attached = np.zeros(len(fluid), bool)
+    attached[np.flatnonzero(fluid)] = counts >= 3  # a particle with < 3 fluid neighbours has left the drop
+    strays = int(fluid.sum() - attached.sum())
+    fluid = attached
+    x = x_all[fluid]
     h = float(x[:, 1].max()) + 0.5 * l0
     bottom = x[x[:, 1] < l0]
     b = 0.5 * float(bottom[:, 0].max() - bottom[:, 0].min()) + 0.5 * l0
-    area = len(x) * l0 * l0
+    area = len(x) * l0 * l0  # the attached particles' area
     st = solver.surface_tension
-    outer = st.outermost.numpy()[fluid]
+    outer = st.outermost.numpy()[fluid].astype(bool)
     normals = st.normals.numpy()[fluid, :2]
     band = outer & (x[:, 1] > 2.0 * l0)
     pts = x[band] + 0.5 * l0 * normals[band]
@@ -70,6 +78,7 @@ def measure(solver) -> dict:
         "area": area_angle(area, b),
         "fit": fit_angle(pts) if len(pts) >= 5 else float("nan"),
         "umax": float(np.linalg.norm(snap["velocities"][fluid], axis=1).max()),
+        "strays": strays,
         "x": x,
     }
 
@@ -82,6 +91,7 @@ def run(args) -> dict:
         surface_tension=args.sigma,
         contact_angle=args.angle,
         clamp_negative_pressure=False,  # a concave surface holds a negative gauge pressure sigma kappa
+        contact_line_band=args.band,
     )
     scene = sessile_drop(p, args.radius)
     solver = MPSSolver(scene, p, device=args.device)
@@ -99,6 +109,7 @@ def run(args) -> dict:
             f"t = {m['time'] * 1e3:6.2f} ms  h = {m['h'] / p.particle_spacing:5.2f} l0  "
             f"b = {m['b'] / p.particle_spacing:5.2f} l0"
             f"  theta: cap {m['cap']:6.2f}  area {m['area']:6.2f}  fit {m['fit']:6.2f} deg  max|u| {m['umax']:.3g} m/s"
+            f"  strays {m['strays']}"
         )
     wall = time.perf_counter() - t0
     out = {"rows": rows, "failure": failure, "wall": wall, "params": p, "particles": scene.fluid_count}
@@ -160,6 +171,7 @@ def main() -> None:
     parser.add_argument("--sigma", type=float, default=0.0589, help="[N/m]")
     parser.add_argument("--density", type=float, default=958.0, help="[kg/m^3]")
     parser.add_argument("--viscosity", type=float, default=1.0e-5, help="nu [m^2/s]")
+    parser.add_argument("--band", type=float, default=2.0, help="contact_line_band [l0]")
     parser.add_argument("--end-time", type=float, default=0.04, help="[s]")
     parser.add_argument("--frame-dt", type=float, default=1.0e-3, help="[s]")
     parser.add_argument("--settle", type=float, default=0.02, help="start of the averaging window [s]")
