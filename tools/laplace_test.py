@@ -1,10 +1,10 @@
 """Laplace test (issue 9, item 2): a 2D static drop in zero gravity holds P_in = sigma / R.
 
 Prints, every frame, the mean pressure of the interior (non-surface particles within R/2 of the centre) over
-sigma / R, the radius scatter of the surface particles and the largest (spurious) speed; at the end the means
-over t >= --settle and the capillary number mu max|u| / sigma. Writes docs/boiling/laplace_drop.png.
+sigma / R, the radius scatter std(r)/mean(r) of the outermost particles and the largest (spurious) speed; at the
+end the means over t >= --settle and the capillary number mu max|u| / sigma. Writes docs/boiling/laplace_drop.png.
 
-    python tools/laplace_test.py                      # R = 1 mm, R/l0 = 16, nu = 3e-5 m^2/s, 20 ms (~5 s on a CPU)
+    python tools/laplace_test.py                      # R = 1 mm, R/l0 = 16, nu = 1e-5 m^2/s, 20 ms (~5 s on a CPU)
     python tools/laplace_test.py --viscosity 2.94e-7  # water's own viscosity: breaks up (docs/boiling.md)
 """
 
@@ -50,12 +50,13 @@ def run(args) -> dict:
         r = np.linalg.norm(x - centre, axis=1)
         surface = snap["free_surface"].astype(bool)
         inner = ~surface & (r < 0.5 * radius)
+        outer = solver.surface_tension.outermost.numpy().astype(bool)  # the interface particles (cone test)
         speed = np.linalg.norm(snap["velocities"], axis=1)
         rows.append(
             (
                 solver.time,
                 float(snap["pressure"][inner].mean()) / laplace,
-                float(r[surface].std() / r[surface].mean()),
+                float(r[outer].std() / r[outer].mean()),
                 float(speed.max()),
             )
         )
@@ -101,7 +102,7 @@ def plot(out, path: str) -> None:
     ax[0].axhspan(0.95, 1.05, color="0.9", zorder=0)
     ax[0].set_ylabel("P_in / (sigma / R)")
     ax[1].semilogy(a[:, 0] * 1e3, a[:, 3], "o-", ms=3, label="max |u| [m/s]")
-    ax[1].semilogy(a[:, 0] * 1e3, a[:, 2], "s-", ms=3, label="radius scatter std(r)/mean(r)")
+    ax[1].semilogy(a[:, 0] * 1e3, a[:, 2], "s-", ms=3, label="radius scatter std(r)/mean(r), outermost")
     ax[1].set_xlabel("t [ms]")
     ax[1].legend()
     fig.suptitle("2D static drop, zero gravity (tools/laplace_test.py)")
@@ -116,7 +117,7 @@ def main() -> None:
     parser.add_argument("--resolution", type=float, default=16.0, help="R / l0")
     parser.add_argument("--sigma", type=float, default=0.0589, help="[N/m] (water, 100 C)")
     parser.add_argument("--density", type=float, default=958.0, help="[kg/m^3] (water, 100 C)")
-    parser.add_argument("--viscosity", type=float, default=3.0e-5, help="nu [m^2/s] (water at 100 C: 2.94e-7)")
+    parser.add_argument("--viscosity", type=float, default=1.0e-5, help="nu [m^2/s] (water at 100 C: 2.94e-7)")
     parser.add_argument("--pressure-source", default="density")
     parser.add_argument("--dt", type=float, default=0.0, help="fixed time step [s] (0: Courant and capillary limits)")
     parser.add_argument("--end-time", type=float, default=0.02, help="[s]")
