@@ -211,6 +211,12 @@ BAD_PARAMS = {
     "higher_order_laplacian": (1, "higher_order_laplacian = 1: allowed values are True, False"),
     "cmps_gradient": ("yes", "cmps_gradient = 'yes': allowed values are True, False"),
     "particle_shifting": (11.0, "particle_shifting = 11.0: allowed range is [0, 10]"),
+    # issue 9 (engineer A): surface tension and contact angle
+    "surface_tension": (-0.1, "surface_tension = -0.1: allowed range is [0, 10]"),
+    "contact_angle": (180.0, "contact_angle = 180.0: allowed range is (0, 180) deg"),
+    "curvature_fit_radius": (1.0, "curvature_fit_radius = 1.0: allowed range is [2, 10]"),
+    "curvature_smoothing_radius": (-1.0, "curvature_smoothing_radius = -1.0: allowed range is [0, 10]"),
+    "contact_line_band": (0.1, "contact_line_band = 0.1: allowed range is [0.5, 10]"),
 }
 
 

@@ -93,8 +93,9 @@ def test_parameters_are_validated():
     for bad in (0.0, 180.0, 200.0):
         with pytest.raises(ParameterError, match="contact_angle"):
             MPSParams(contact_angle=bad)
-    with pytest.raises(ParameterError, match="curvature_fit_radius"):
-        MPSParams(curvature_fit_radius=5.0)  # beyond the neighbour list's reach at r*
+    with pytest.raises(ParameterError, match="curvature_fit_radius = 4.4: must be <= 4.3"):
+        MPSParams(surface_tension=0.07, curvature_fit_radius=4.4)  # beyond the neighbour list's reach at r*
+    MPSParams(curvature_fit_radius=4.4)  # off: not checked against the list
 
 
 def test_capillary_time_step_limit():

@@ -228,15 +228,22 @@ class MPSParams:
             )
         # issue 9 (engineer A): surface tension
         _check_range("surface_tension", self.surface_tension, 0.0, 10.0)
-        _check_range("contact_angle", self.contact_angle, 0.0, 180.0, open_lo=True)
-        if self.contact_angle >= 180.0:
+        _check_range("contact_angle", self.contact_angle)  # finite
+        if not 0.0 < self.contact_angle < 180.0:
             raise ParameterError(f"contact_angle = {self.contact_angle!r}: allowed range is (0, 180) deg")
-        reach = self.search_radius_ratio - 2.0 * self.courant  # pairs the per-step list holds at r*
-        _check_range("curvature_fit_radius", self.curvature_fit_radius, 2.0, reach)
-        _check_range("curvature_smoothing_radius", self.curvature_smoothing_radius, 0.0, reach)
+        _check_range("curvature_fit_radius", self.curvature_fit_radius, 2.0, 10.0)
+        _check_range("curvature_smoothing_radius", self.curvature_smoothing_radius, 0.0, 10.0)
         _check_range("contact_line_band", self.contact_line_band, 0.5, 10.0)
-        if self.surface_tension > 0.0 and self.dim != 2:
-            raise ParameterError(f"surface_tension = {self.surface_tension!r}: 2D only (the curvature fit), dim = 3")
+        if self.surface_tension > 0.0:
+            if self.dim != 2:
+                raise ParameterError(f"surface_tension = {self.surface_tension!r}: 2D only (the curvature), dim = 3")
+            reach = self.search_radius_ratio - 2.0 * self.courant  # pairs the per-step list holds at r*
+            for name in ("curvature_fit_radius", "curvature_smoothing_radius"):
+                if getattr(self, name) > reach:
+                    raise ParameterError(
+                        f"{name} = {getattr(self, name)!r}: must be <= {reach:g} l0 with surface tension on, the "
+                        "neighbour list's reach (search radius less 2 courant; raise neighbor_skin)"
+                    )
         # issue 7
         _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
         _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)
