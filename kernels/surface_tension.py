@@ -254,6 +254,39 @@ def compute_turning_curvature(
     fitted[i] = wp.uint8(1)
 
 
+@wp.func
+def smoothed_curvature(
+    c: SurfaceTensionConstants,
+    i: int,
+    positions: wp.array[wp.vec3],
+    curvature: wp.array[float],
+    fitted: wp.array[wp.uint8],
+    contact: wp.array[wp.uint8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+):
+    """(kappa averaged with weight fit_weight over the fitted neighbours within smoothing_radius and i itself,
+    weight sum). A contact-line particle keeps its own kappa (the wall condition stays at the wall) and the others
+    leave contact-line values out; a particle without its own fit takes its neighbours' within the fit radius."""
+    total = float(0.0)
+    weights = float(0.0)
+    if fitted[i] != wp.uint8(0):
+        total = curvature[i]
+        weights = 1.0
+    own_contact = contact[i] != wp.uint8(0)
+    if (c.smoothing_radius > 0.0 and not own_contact) or weights == 0.0:
+        reach = wp.max(c.smoothing_radius, c.radius)
+        xi = positions[i]
+        for k in range(neighbor_counts[i]):
+            j = neighbors[k, i]
+            if fitted[j] != wp.uint8(0) and (contact[j] != wp.uint8(0)) == own_contact:
+                w = fit_weight(wp.length(positions[j] - xi), reach)
+                if w > 0.0:
+                    total += w * curvature[j]
+                    weights += w
+    return total, weights
+
+
 @wp.kernel
 def add_laplace_pressure(
     c: SurfaceTensionConstants,
@@ -267,30 +300,12 @@ def add_laplace_pressure(
     neighbor_counts: wp.array[wp.int32],
     surface_pressure: wp.array[float],
 ):
-    """surface_pressure_i += sigma kappa_i (Young-Laplace) at liquid surface rows, kappa averaged (weight
-    fit_weight) over the fitted surface neighbours within smoothing_radius and i itself where fitted (a row
-    without its own fit takes its neighbours' within the fit radius; none in reach: 0, the gas pressure alone)."""
+    """surface_pressure_i += sigma kappa_i (Young-Laplace) at liquid surface rows, kappa smoothed over the
+    surface neighbours (smoothed_curvature); a row with no fitted value in reach adds 0 (the gas pressure alone)."""
     i = wp.tid()
     if not is_liquid_surface(kinds[i], free_surface[i]):
         return
-    total = float(0.0)
-    weights = float(0.0)
-    if fitted[i] != wp.uint8(0):
-        total = curvature[i]
-        weights = 1.0
-    # contact-line particles average among themselves, the others among themselves: the wall condition stays
-    # at the wall, not smeared over the smoothing radius
-    own_contact = contact[i] != wp.uint8(0)
-    if (c.smoothing_radius > 0.0 and not own_contact) or weights == 0.0:
-        reach = wp.max(c.smoothing_radius, c.radius)  # no own fit: the neighbours' within the fit radius
-        xi = positions[i]
-        for k in range(neighbor_counts[i]):
-            j = neighbors[k, i]
-            if fitted[j] != wp.uint8(0) and (contact[j] != wp.uint8(0)) == own_contact:
-                w = fit_weight(wp.length(positions[j] - xi), reach)
-                if w > 0.0:
-                    total += w * curvature[j]
-                    weights += w
+    total, weights = smoothed_curvature(c, i, positions, curvature, fitted, contact, neighbors, neighbor_counts)
     if weights > 0.0:
         surface_pressure[i] = surface_pressure[i] + c.sigma * total / weights
 
