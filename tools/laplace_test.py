@@ -30,6 +30,7 @@ def run(args) -> dict:
         surface_tension=sigma,
         pressure_source=args.pressure_source,
         fixed_time_step=args.dt,
+        particle_shifting=args.shifting,
     )
     scene = static_drop(p, radius)
     solver = MPSSolver(scene, p, device=args.device)
@@ -119,6 +120,7 @@ def main() -> None:
     parser.add_argument("--density", type=float, default=958.0, help="[kg/m^3] (water, 100 C)")
     parser.add_argument("--viscosity", type=float, default=1.0e-5, help="nu [m^2/s] (water at 100 C: 2.94e-7)")
     parser.add_argument("--pressure-source", default="density")
+    parser.add_argument("--shifting", type=float, default=0.0, help="particle_shifting A (issue 8; 0 = off)")
     parser.add_argument("--dt", type=float, default=0.0, help="fixed time step [s] (0: Courant and capillary limits)")
     parser.add_argument("--end-time", type=float, default=0.02, help="[s]")
     parser.add_argument("--frame-dt", type=float, default=0.5e-3, help="[s]")

@@ -390,6 +390,8 @@ class MPSSolver:
             self._apply_collisions()  # short-range inelastic pairs (textbook; optional)
         self._compute_number_density()  # n* at r* (eq. 5)
         self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
+        if self.surface_tension is not None:
+            self.surface_tension.detect_interface()  # + the outermost particles as surface rows (issue 9)
         if self.surface_pressure is not None:
             self._fill_surface_pressure()  # P = s_i there instead (gas pressure, sigma kappa; issue 9)
         self._assemble_pressure()  # eq. 10 with the Laplacian model

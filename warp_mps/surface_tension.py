@@ -53,9 +53,25 @@ class SurfaceTensionStage:
         self.curvature = wp.zeros(n, dtype=float, device=d)
         """kappa [1/m] of the last step at liquid surface particles (before the smoothing), 0 elsewhere."""
         self.contact = wp.zeros(n, dtype=wp.uint8, device=d)
-        """1 where the contact-angle arc set kappa."""
+        """1 where the contact-angle normal was imposed."""
         self.fitted = wp.zeros(n, dtype=wp.uint8, device=d)
         self.surface_pressure = solver.add_surface_pressure_source(self.fill, graph_safe=True)
+
+    def detect_interface(self) -> None:
+        """Normals, outermost particles, and those made free-surface rows too; called by the solver right after
+        eq. 11's detection, so every surface-pressure source sees the same rows."""
+        s = self.solver
+        launch_interface_detection(
+            self.constants,
+            s.positions_star,
+            s.kinds,
+            s.free_surface,
+            s.neighbors,
+            s.neighbor_counts,
+            self.guess_normals,
+            self.outermost,
+            device=s.device,
+        )
 
     def fill(self) -> None:
         s = self.solver
@@ -114,23 +130,10 @@ class SurfaceTensionStage:
         )
 
 
-def launch_curvature(
-    c,
-    positions,
-    kinds,
-    free_surface,
-    neighbors,
-    counts,
-    guess_normals,
-    outermost,
-    normals,
-    contact,
-    curvature,
-    fitted,
-    device,
-) -> None:
-    """The curvature kernels in order (kernels.surface_tension): colour normals, outermost flags, the
-    contact-angle normals near walls, the turning-angle curvature."""
+def launch_interface_detection(c, positions, kinds, free_surface, neighbors, counts, guess_normals, outermost, device):
+    """Colour normals and outermost flags, and the outermost fluid particles made free-surface (Dirichlet) rows
+    (kernels.surface_tension.flag_interface_rows): run after eq. 11's detection, before any surface-pressure
+    source fills its rows."""
     n = len(kinds)
     wp.launch(
         KS.compute_interface_normal,
@@ -146,6 +149,26 @@ def launch_curvature(
         outputs=[outermost],
         device=device,
     )
+    wp.launch(KS.flag_interface_rows, dim=n, inputs=[kinds, outermost], outputs=[free_surface], device=device)
+
+
+def launch_curvature(
+    c,
+    positions,
+    kinds,
+    free_surface,
+    neighbors,
+    counts,
+    guess_normals,
+    outermost,
+    normals,
+    contact,
+    curvature,
+    fitted,
+    device,
+) -> None:
+    """The contact-angle normals near walls, then the turning-angle curvature (kernels.surface_tension)."""
+    n = len(kinds)
     wp.launch(
         KS.impose_contact_angle,
         dim=n,
@@ -163,9 +186,10 @@ def launch_curvature(
 
 
 def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, device: str | None = None) -> dict:
-    """Curvature of a particle set's free surface as the solver sees it (number density eq. 5, eq. 11 flags,
-    the fit), for tests and tools: a dict of host arrays 'free_surface' (bool), 'curvature' [1/m] (fit),
-    'smoothed' [1/m] (the value sigma kappa / sigma the solver would impose), 'normals', 'outermost', 'contact'.
+    """Curvature of a particle set's free surface as the solver sees it (number density eq. 5, eq. 11 flags and
+    the outermost particles, the curvature), for tests and tools: a dict of host arrays 'free_surface' (bool, the
+    liquid surface rows), 'curvature' [1/m] (each particle's own), 'smoothed' [1/m] (the value sigma kappa / sigma
+    the solver imposes), 'normals', 'outermost', 'contact', 'fitted'.
 
     Args:
         positions: (N, 3) [m], z = 0 (2D).
@@ -215,6 +239,7 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
     curvature = wp.zeros(n, dtype=float, device=device)
     contact = wp.zeros(n, dtype=wp.uint8, device=device)
     fitted = wp.zeros(n, dtype=wp.uint8, device=device)
+    launch_interface_detection(c, pos, kinds_w, free_surface, neighbors, counts, out["guess"], outermost, device=device)
     launch_curvature(
         c,
         pos,
@@ -239,7 +264,7 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
         device=device,
     )
     wp.synchronize_device(device)
-    liquid_surface = flags & (np.asarray(kinds) == 0)
+    liquid_surface = free_surface.numpy().astype(bool) & (np.asarray(kinds) == 0)  # eq. 11's and the outermost
     return {
         "free_surface": liquid_surface,
         "curvature": curvature.numpy().copy(),
