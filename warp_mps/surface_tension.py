@@ -285,7 +285,7 @@ def _scene(name, params, fluid_xy, walls_xy, wall_kinds, options, info):
     positions = np.zeros((len(xy), 3), np.float32)
     positions[:, :2] = xy
     lo, hi = xy.min(axis=0), xy.max(axis=0)
-    span = float((hi - lo).max())
+    span = 5.0 * float((hi - lo).max())  # room for a particle that leaves the drop (zero gravity: it drifts on)
     lower = np.array([lo[0] - span, lo[1] - span, -l0])
     upper = np.array([hi[0] + span, hi[1] + span, l0])
     return Scene(
