@@ -200,3 +200,46 @@ def test_sessile_drop_relaxes_to_the_contact_angle(device):
         angles.append(sessile_angle(solver))
     cap, area = np.mean(angles, axis=0)
     assert abs(cap - 45.0) <= 5.0 and abs(area - 45.0) <= 5.0, f"cap {cap:.2f}, area {area:.2f} deg, set 45 +- 5"
+
+
+# -- long runs (pytest -m slow; figures and commands in docs/boiling.md) -------------------------------------------
+@pytest.mark.slow
+@pytest.mark.parametrize("resolution", [16, 32])
+def test_laplace_pressure_at_resolution(resolution):
+    """tools/laplace_test.py --resolution 16 / 32: R = 1 mm, nu = 1e-5 m^2/s, P_in within 5 % over 5-20 ms."""
+    radius = 1.0e-3
+    p = MPSParams(particle_spacing=radius / resolution, density=RHO, kinematic_viscosity=1e-5, surface_tension=SIGMA)
+    solver = MPSSolver(static_drop(p, radius), p, device="cpu")
+    laplace, means = SIGMA / radius, []
+    for k in range(1, 41):
+        solver.advance_to(k * 0.5e-3)
+        if solver.time < 5e-3:
+            continue
+        snap = solver.snapshot()
+        x = snap["positions"][:, :2]
+        r = np.linalg.norm(x - x.mean(axis=0), axis=1)
+        inner = (snap["free_surface"] == 0) & (r < 0.5 * radius)
+        means.append(float(snap["pressure"][inner].mean()) / laplace)
+    assert abs(np.mean(means) - 1.0) <= 0.05, f"P_in / (sigma/R) = {np.mean(means):.4f}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("angle", "resolution"), [(45.0, 16), (60.0, 12)])
+def test_contact_angle_at_resolution(angle, resolution):
+    """tools/contact_angle.py: cap angle within 5 deg of the set one, mean over 20-40 ms."""
+    radius = 1.0e-3
+    p = MPSParams(
+        particle_spacing=radius / resolution,
+        density=RHO,
+        kinematic_viscosity=3e-5,
+        surface_tension=SIGMA,
+        contact_angle=angle,
+        clamp_negative_pressure=False,
+    )
+    solver = MPSSolver(sessile_drop(p, radius), p, device="cpu")
+    caps = []
+    for k in range(1, 41):  # the tool's frames (1 ms): the same steps, so the same run as docs/boiling.md's
+        solver.advance_to(k * 1e-3)
+        if k >= 20:
+            caps.append(sessile_angle(solver)[0])
+    assert abs(np.mean(caps) - angle) <= 5.0, f"cap angle {np.mean(caps):.2f} deg, set {angle}"
