@@ -174,15 +174,15 @@ class MPSParams:
     """sigma [N/m] of the liquid's free surface (water at 100 C: 0.0589): the Dirichlet value of a free-surface row
     is sigma kappa (Young-Laplace, kappa > 0 where the liquid is convex); 0 = off."""
     contact_angle: float = 90.0
-    """Static contact angle theta [deg] at wall particles, measured in the liquid (kernels.surface_tension: the
-    curvature of a contact-line particle is that of the arc meeting the wall at theta); 90 = no contact-angle
-    condition (the one-sided fit alone)."""
+    """Static contact angle theta [deg] at walls, measured in the liquid (kernels.surface_tension: the normal of a
+    contact-line particle is set to theta, the wall adhesion of Brackbill et al. 1992); 90 = no contact-angle
+    condition (the measured normal is kept)."""
     curvature_fit_radius: float = 4.0
-    """Radius / l0 of the parabola fit of the outermost surface particles that gives the curvature."""
+    """Radius / l0 of the colour normal and of the turning-angle fit that gives the curvature."""
     curvature_smoothing_radius: float = 4.0
     """Radius / l0 of the average of the curvature over the surface neighbours (0 = none)."""
     contact_line_band: float = 2.0
-    """Height / l0 above the wall surface within which a surface particle's curvature is the contact-angle arc's."""
+    """Height / l0 above the wall surface within which a surface particle takes the contact-angle normal."""
 
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):

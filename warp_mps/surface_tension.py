@@ -7,7 +7,7 @@ turns along the surface, moved half a spacing out to the interface and averaged 
 to a wall the normal is set to the contact angle (wall adhesion, Brackbill et al. 1992). docs/boiling.md,
 "Interface and surface tension".
 
-The stage is graph-safe (four launches on device arrays), so the CUDA stage graphs stay on.
+The stage is graph-safe (seven launches on device arrays per step, no host work), so the stage graphs stay on.
 """
 
 from __future__ import annotations
