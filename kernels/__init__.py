@@ -32,6 +32,7 @@ from .pcg import (
     update_running,
     update_solution,
 )
+from .phase_change import PhaseChangeConstants, absorb_interface_heat, mirror_ghost_temperature  # issue 9
 from .pressure import (
     assemble_pressure_system,
     clamp_negative_pressure,
@@ -60,6 +61,9 @@ from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
+    "PhaseChangeConstants",  # issue 9 (engineer B)
+    "absorb_interface_heat",
+    "mirror_ghost_temperature",
     "compute_number_density_row_major",
     "multiply_pressure_matrix_row_major",
     "transpose_rows",

@@ -168,6 +168,23 @@ class MPSParams:
     particle_shifting: float = 0.0
     """A of the particle shift dr_i = -A l0^2 grad(n)_i / n0 after each step (Fickian shifting of Lind et al.
     2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
+    # -- issue 9 (engineer B): vapour bubbles and phase change (docs/boiling.md; warp_mps.phase_change,
+    # warp_mps.bubbles); read only by scenes that declare 'phase_change' or 'bubbles' ------------------------
+    saturation_temperature: float = 373.15
+    """T_sat [K] of the liquid at the ambient pressure: the interface and vapour temperature (water, 1 atm)."""
+    latent_heat: float = 2.257e6
+    """h_fg [J/kg]: latent heat of evaporation at T_sat (water, 1 atm)."""
+    vapour_gas_constant: float = 461.5
+    """R_v [J/(kg K)] of the vapour as an ideal gas, p_b = m_v R_v T_sat / V_b (steam)."""
+    ambient_pressure: float = 101325.0
+    """p_0 [Pa]: absolute pressure over the open free surface, the zero of the (gauge) pressure P."""
+    bubble_cell_ratio: float = 0.5
+    """Cell size / l0 of the grid on which the bubbles (voids in the liquid) are found (warp_mps.bubbles)."""
+    bubble_cover_radius: float = 0.75
+    """Radius / l0 around each particle taken as liquid or wall on that grid: more than 1/sqrt(2), the farthest
+    a point of a perfect lattice lies from a particle, so the liquid has no holes."""
+    bubble_minimum_area: float = 2.0
+    """Smallest void [l0^d] that is a bubble; smaller holes (particle disorder) count as liquid."""
 
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
@@ -211,6 +228,14 @@ class MPSParams:
                 f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "
                 f"vanishes), dim = {self.dim}"
             )
+        # issue 9 (engineer B)
+        _check_range("saturation_temperature", self.saturation_temperature, 0.0, 1.0e4, open_lo=True)
+        _check_range("latent_heat", self.latent_heat, 0.0, 1.0e8, open_lo=True)
+        _check_range("vapour_gas_constant", self.vapour_gas_constant, 0.0, 1.0e5, open_lo=True)
+        _check_range("ambient_pressure", self.ambient_pressure, 0.0, 1.0e9, open_lo=True)
+        _check_range("bubble_cell_ratio", self.bubble_cell_ratio, 0.1, 1.0)
+        _check_range("bubble_cover_radius", self.bubble_cover_radius, 0.71, 1.5)
+        _check_range("bubble_minimum_area", self.bubble_minimum_area, 0.0, 1.0e6)
         # issue 7
         _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
         _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)

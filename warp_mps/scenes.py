@@ -37,7 +37,7 @@ class Scene:
     domain_upper: np.ndarray
     physics: frozenset[str]
     """What the scene needs: 'gravity', 'viscosity', 'moving_walls', 'temperature' (eq. 3, warp_mps.thermal),
-    'inflow' (warp_mps.inflow)."""
+    'inflow' (warp_mps.inflow), 'phase_change' (warp_mps.phase_change), 'bubbles' (warp_mps.bubbles)."""
     options: Any
     info: dict
     moving_indices: np.ndarray | None = None
@@ -58,6 +58,12 @@ class Scene:
     params.no_slip_wall = "linear"; None: not known (that model is refused)."""
     inflow: Any = None
     """Inlet and outlet (warp_mps.inflow.InflowOutflow) of a scene whose physics holds 'inflow'; None: closed."""
+    # issue 9 (engineer B): phase change and vapour bubbles
+    phase_change: Any = None
+    """Options of the phase-change stage (warp_mps.phase_change.PhaseChange) for physics 'phase_change'; None:
+    the defaults."""
+    bubbles: Any = None
+    """Initial vapour bubbles (warp_mps.bubbles.BubbleSpec list) for physics 'bubbles'; None: found as they come."""
 
     @property
     def particle_count(self) -> int:

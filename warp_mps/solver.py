@@ -181,6 +181,11 @@ class MPSSolver:
             self.mafl = MAFLConvection(n, params=params, device=d)
             self._relocation_fraction = relocation_fraction(scene.relocation, params)
             self._positions_previous = wp.zeros_like(self.positions)
+        self.phase_change = None  # issue 9: evaporation at the free surface (warp_mps.phase_change)
+        if "phase_change" in scene.physics:
+            from .phase_change import PhaseChangeStage
+
+            self.phase_change = PhaseChangeStage(scene, params, thermal=self.thermal, shift=self.origin, device=d)
         self._lower = wp.vec3(*self._to_local(scene.domain_lower))
         self._upper = wp.vec3(*self._to_local(scene.domain_upper))
         log.info(
@@ -366,6 +371,8 @@ class MPSSolver:
         if self.mafl is not None:
             self._relocate_and_convect()  # MPS-MAFL: relocation, MAFL convection of u (and T) (paper section 3)
             self._reduce_health()  # on the relocated state
+        if self.phase_change is not None:
+            self.phase_change.apply(self)  # interface at T_sat, latent heat, evaporation (issue 9)
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
@@ -823,10 +830,12 @@ class MPSSolver:
         }
         if self.thermal is not None:
             snap["temperature"] = self.thermal.numpy()  # [K]; the H5Part frames carry it (DESIGN.md)
-        if self._inflow is not None:  # the active particles only, their current kinds and stable ids
+        if self._inflow is not None or self.phase_change is not None:
+            # the active particles only (inflow slots, evaporated particles), their current kinds and stable ids
             kinds = self.kinds.numpy().copy()
             active = kinds != 3
+            ids = self.ids if self._inflow is None else self._inflow.ids.numpy().astype(np.int64)
             snap = {k: v[active] if isinstance(v, np.ndarray) and len(v) == len(kinds) else v for k, v in snap.items()}
             snap["kinds"] = kinds[active]
-            snap["ids"] = self._inflow.ids.numpy()[active].astype(np.int64)
+            snap["ids"] = ids[active]
         return snap

@@ -1,0 +1,91 @@
+"""Phase change at the liquid's free surface (issue 9): interface particles held at T_sat absorb the heat
+conducted into them as latent heat and evaporate once they hold rho_l h_fg V_i.
+
+Model (docs/boiling.md, "Phase change"): a fluid particle on the free surface (eq. 11) borders vapour at
+T_sat, so it is held at T_sat (the interface condition of the Stefan problem, Carslaw & Jaeger 1959, 11.2).
+The energy equation (eq. 3, kernels.thermal) first moves it to T_i by conduction from its liquid neighbours
+(the pair terms (T_j - T_i) w_ij of eq. 8, antisymmetric: what the liquid loses, the interface gains); the
+excess rho_l C_p V_i (T_i - T_sat) is then heat that went into the phase change: it is added to the
+particle's latent energy E_i and T_i is set back to T_sat. The same rule takes the sensible heat a particle
+still holds when it first becomes interface. With E_i >= rho_l h_fg V_i (V_i = l0^d) the particle has
+evaporated: it is removed (parked, kind INACTIVE like a free inflow slot, kernels.inflow); what E_i held
+beyond rho_l h_fg V_i stays in its slot's E (counted by the energy balance). E_i < 0 (heat flowing out of
+the interface, T_i < T_sat) is condensation: it takes vapour mass, the particle stays liquid.
+"""
+
+import warp as wp
+
+from .constants import FLUID
+from .inflow import INACTIVE, parked_position
+
+wp.set_module_options({"enable_backward": False})
+
+
+@wp.struct
+class PhaseChangeConstants:
+    """Constants of the interface rule, SI units, filled once by warp_mps.phase_change."""
+
+    saturation_temperature: float  # T_sat [K]
+    heat_capacity: float  # rho_l C_p V_i [J/K] of one particle (V_i = l0^d; per metre of depth in 2D)
+    latent_capacity: float  # rho_l h_fg V_i [J]: the latent heat that evaporates one particle
+    park_origin: wp.vec3  # where slot 0 parks [m] (kernels.inflow.parked_position)
+    park_pitch: float  # [m], more than the search radius
+
+
+@wp.kernel
+def absorb_interface_heat(
+    c: PhaseChangeConstants,
+    free_surface: wp.array[wp.uint8],
+    kinds: wp.array[wp.int8],
+    temperature: wp.array[float],
+    compensation: wp.array[float],
+    latent: wp.array[float],
+    absorbed: wp.array[float],
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
+    evaporated: wp.array[wp.int32],
+):
+    """Interface rule of the module docstring for fluid particle i on the free surface (eq. 11 flag):
+    E_i += rho_l C_p V_i (T_i - T_sat), T_i = T_sat; E_i >= rho_l h_fg V_i: evaporated (parked, kind INACTIVE).
+
+    absorbed[i]: the heat [J] particle i took this step (< 0: condensation), 0 off the interface; the host
+    turns it into vapour mass (absorbed / h_fg) of the bubble the particle borders. evaporated[i] = 1 where
+    particle i left this step. The Kahan carry of eq. 3 (kernels.thermal) is zeroed with the reset.
+    """
+    i = wp.tid()
+    evaporated[i] = 0
+    absorbed[i] = 0.0
+    if kinds[i] != FLUID or free_surface[i] == wp.uint8(0):
+        return
+    q = c.heat_capacity * (temperature[i] - c.saturation_temperature)
+    e = latent[i] + q
+    absorbed[i] = q
+    temperature[i] = c.saturation_temperature
+    compensation[i] = 0.0
+    if e >= c.latent_capacity:
+        e = e - c.latent_capacity
+        kinds[i] = wp.int8(INACTIVE)
+        positions[i] = parked_position(i, c.park_origin, c.park_pitch)
+        velocities[i] = wp.vec3(0.0)
+        evaporated[i] = 1
+    latent[i] = e
+
+
+@wp.kernel
+def mirror_ghost_temperature(
+    ghosts: wp.array[wp.int32],
+    sources: wp.array[wp.int32],
+    kinds: wp.array[wp.int8],
+    temperature: wp.array[float],
+    conditions: wp.array[wp.int8],
+):
+    """Symmetry planes (a 1D test in a 2D column): ghost wall particle ghosts[k] takes T of the fluid particle
+    sources[k] it mirrors (even image: zero normal flux, kernels.thermal.update_mirror_temperature), and
+    leaves the Laplacian sums (adiabatic, code 2) once its source has evaporated, as the vapour it mirrors has
+    no particle. The fluid near the plane then sees the neighbourhood of an unbounded lattice."""
+    k = wp.tid()
+    g = ghosts[k]
+    s = sources[k]
+    temperature[g] = temperature[s]
+    if kinds[s] == INACTIVE:
+        conditions[g] = wp.int8(2)
