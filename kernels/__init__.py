@@ -34,6 +34,7 @@ from .pcg import (
 )
 from .phase_change import PhaseChangeConstants, absorb_interface_heat, mirror_ghost_temperature  # issue 9
 from .pressure import (
+    apply_surface_pressure,
     assemble_pressure_system,
     clamp_negative_pressure,
     initial_pressure_guess,
@@ -87,6 +88,7 @@ __all__ = [
     "apply_particle_shift",
     "apply_pressure_gradient_cmps",
     "apply_pressure_gradient",
+    "apply_surface_pressure",
     "apply_viscosity_and_gravity",
     "apply_viscosity_and_gravity_linear_wall",
     "assemble_pressure_system",
