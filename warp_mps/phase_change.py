@@ -30,6 +30,9 @@ __all__ = [
     "stefan_lambda",
     "stefan_temperature",
     "stefan_front",
+    "StefanRun",
+    "run_stefan",
+    "stefan_params",
 ]
 
 INACTIVE = 3
@@ -274,4 +277,80 @@ def stefan_column(params: MPSParams, options: StefanOptions):
         temperature=temperature,
         thermal_conditions=conditions,
         phase_change=PhaseChange(mirrors=(ghosts, sources[mirrored])),
+    )
+
+
+@dataclass
+class StefanRun:
+    """Histories of a Stefan-column run (run_stefan) [s, m, K]."""
+
+    times: np.ndarray
+    front_energy: np.ndarray
+    """Evaporated depth from the latent heat taken, (count rho h_fg l0^2 + sum E_i) / (rho h_fg W): the front with
+    the partly evaporated top row counted by its fraction."""
+    front_rows: np.ndarray
+    """Evaporated depth in whole rows, count l0 / columns: the front quantised by l0."""
+    energy_error: np.ndarray
+    """(latent - sensible) / sensible of PhaseChangeStage.energy_balance."""
+    exact_front: np.ndarray
+    depth: np.ndarray
+    """Final depth below the initial surface of every liquid particle [m]."""
+    temperature: np.ndarray
+    """Final temperature of those particles [K]."""
+    exact_temperature: np.ndarray
+    stefan_lambda: float
+    diffusivity: float
+    spacing: float
+
+
+def stefan_params(spacing: float = 1.0e-4, **changes) -> MPSParams:
+    """Water at 1 atm, 100 C (density, C_p, k; issue 9) for the Stefan column; no time step cap but conduction's."""
+    base = dict(
+        particle_spacing=spacing,
+        density=958.0,
+        specific_heat=4216.0,
+        thermal_conductivity=0.679,
+        time_step_max=1.0,
+    )
+    return MPSParams(**{**base, **changes})
+
+
+def run_stefan(params: MPSParams, options: StefanOptions, *, end_time: float, samples: int = 50, device="cpu"):
+    """Run the Stefan column to end_time [s], sampling the fronts `samples` times; returns a StefanRun."""
+    from .solver import MPSSolver
+    from .thermal import thermal_diffusivity
+
+    scene = stefan_column(params, options)
+    solver = MPSSolver(scene, params, device=device)
+    l0 = params.particle_spacing
+    m = scene.info["columns"]
+    lam = stefan_lambda(scene.info["stefan_number"])
+    alpha = thermal_diffusivity(params)
+    capacity = solver.phase_change.constants.latent_capacity
+    times, fe, fr, err = [], [], [], []
+    for target in np.linspace(end_time / samples, end_time, samples):
+        solver.advance_to(float(target))
+        eb = solver.phase_change.energy_balance(solver)
+        times.append(solver.time)
+        fe.append(eb["latent"] / capacity * l0 / m)
+        fr.append(eb["evaporated"] * l0 / m)
+        err.append(eb["relative_error"])
+    snap = solver.snapshot()
+    fluid = snap["kinds"] == 0
+    depth = scene.info["surface"] - snap["positions"][fluid, 1].astype(np.float64)
+    t_end = solver.time
+    exact_t = stefan_temperature(depth, t_end, lam, alpha, scene.info["t_inf"], params.saturation_temperature)
+    times = np.array(times)
+    return StefanRun(
+        times=times,
+        front_energy=np.array(fe),
+        front_rows=np.array(fr),
+        energy_error=np.array(err),
+        exact_front=stefan_front(times, lam, alpha),
+        depth=depth,
+        temperature=snap["temperature"][fluid].astype(np.float64),
+        exact_temperature=exact_t,
+        stefan_lambda=lam,
+        diffusivity=alpha,
+        spacing=l0,
     )
