@@ -4,6 +4,7 @@ Every module disables adjoint generation: nothing here is differentiated, and co
 about twice as fast without it.
 """
 
+from .bubbles import apply_pressure_gradient_gas  # issue 9
 from .collision import apply_collisions
 from .constants import DUMMY, FLUID, WALL, MPSConstants
 from .correction import apply_pressure_gradient
@@ -63,6 +64,7 @@ from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
     "PhaseChangeConstants",  # issue 9 (engineer B)
+    "apply_pressure_gradient_gas",
     "absorb_interface_heat",
     "mirror_ghost_temperature",
     "compute_number_density_row_major",

@@ -185,6 +185,10 @@ class MPSParams:
     a point of a perfect lattice lies from a particle, so the liquid has no holes."""
     bubble_minimum_area: float = 2.0
     """Smallest void [l0^d] that is a bubble; smaller holes (particle disorder) count as liquid."""
+    bubble_stiffness: float = 1000.0
+    """K [Pa]: bulk modulus the bubbles' breathing sees, p_b = p_h + K (V_eq - V_b) / V_eq, V_eq = m_v R_v T_sat / p_h,
+    p_h the hydrostatic pressure at the bubble's centroid (warp_mps.bubbles). The vapour's own, p_b ~ 1e5 Pa, makes
+    an explicitly coupled breathing mode too stiff for the step; the equilibrium volume is the ideal gas's."""
 
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
@@ -236,6 +240,7 @@ class MPSParams:
         _check_range("bubble_cell_ratio", self.bubble_cell_ratio, 0.1, 1.0)
         _check_range("bubble_cover_radius", self.bubble_cover_radius, 0.71, 1.5)
         _check_range("bubble_minimum_area", self.bubble_minimum_area, 0.0, 1.0e6)
+        _check_range("bubble_stiffness", self.bubble_stiffness, 0.0, 1.0e9, open_lo=True)
         # issue 7
         _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
         _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)

@@ -190,6 +190,11 @@ class MPSSolver:
             from .phase_change import PhaseChangeStage
 
             self.phase_change = PhaseChangeStage(scene, params, thermal=self.thermal, shift=self.origin, device=d)
+        self.bubbles = None  # issue 9: vapour bubbles, their pressure on the free-surface rows (warp_mps.bubbles)
+        if "bubbles" in scene.physics:
+            from .bubbles import VapourBubbles
+
+            self.bubbles = VapourBubbles(self, scene.bubbles)
         self._lower = wp.vec3(*self._to_local(scene.domain_lower))
         self._upper = wp.vec3(*self._to_local(scene.domain_upper))
         log.info(
@@ -681,6 +686,25 @@ class MPSSolver:
     def _correct(self) -> None:
         if self.params.cmps_gradient:
             self._correct_cmps()
+            return
+        if self.bubbles is not None:  # gas pressure on the bubbles' surface particles (issue 9, kernels.bubbles)
+            wp.launch(
+                K.apply_pressure_gradient_gas,
+                dim=self.particle_count,
+                inputs=[
+                    self.constants,
+                    self.positions_star,
+                    self.velocities_star,
+                    self.pressure,
+                    self.kinds,
+                    self.free_surface,
+                    self.neighbors,
+                    self.neighbor_counts,
+                    self._time_step,
+                ],
+                outputs=[self.positions, self.velocities],
+                device=self.device,
+            )
             return
         wp.launch(
             K.apply_pressure_gradient,

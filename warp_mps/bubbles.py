@@ -1,0 +1,389 @@
+"""Vapour bubbles (issue 9): voids in the liquid with a uniform interior, their volume, vapour mass and pressure,
+written as the Dirichlet value of the free-surface rows that border them (MPSSolver.add_surface_pressure_source).
+
+Model ("lumped vapour", docs/boiling.md, "Vapour bubbles"): a bubble b is a void in the liquid at one pressure
+p_b and temperature T_sat; its vapour (an ideal gas, R_v) has mass m_v, so p_b = m_v R_v T_sat / V_b. Vapour
+inertia, viscosity and conduction are neglected. Each step, on the host:
+
+1. rasterise the particles (fluid and walls, at r*) on a grid of cell bubble_cell_ratio l0: a cell is covered
+   when a particle lies within bubble_cover_radius l0 of its centre (> l0 / sqrt(2): no holes in a lattice);
+2. label the uncovered cells (scipy.ndimage.label); a component that touches the grid's border is the
+   atmosphere, one smaller than bubble_minimum_area l0^d is particle disorder (liquid); the rest are bubbles;
+3. V_b: the cells of the component grown by bubble_cover_radius - 1/2 l0 (the liquid's edge lies l0/2 beyond its
+   outer particles' centres, as a wall surface lies half a spacing beyond the fluid) that are farther than l0/2
+   from every particle;
+4. carry m_v from the last step's bubbles by cell overlap (coalescence sums, a split shares by overlap, a bubble
+   that opened into the atmosphere vents), add the vapour evaporated into it (warp_mps.phase_change);
+5. every free-surface row (fluid or wall) whose nearest void cell within r_e (number density) belongs to bubble
+   b gets P = p_b - p_0 (gauge; p_0 = ambient_pressure); the rest (the open surface) keep 0.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .params import MPSParams, ParameterError
+
+__all__ = ["BubbleSpec", "Bubble", "VapourBubbles", "with_bubbles", "rasterise_voids", "settled"]
+
+log = logging.getLogger(__name__)
+
+INACTIVE = 3
+
+
+@dataclass
+class BubbleSpec:
+    """An initial bubble of a scene (Scene.bubbles) [m, Pa]."""
+
+    centre: tuple[float, ...]
+    radius: float
+    pressure: float
+    """Initial absolute pressure p_b [Pa]: with V_b measured at the first step it sets m_v = p_b V_b / (R_v T_sat)."""
+
+
+@dataclass
+class Bubble:
+    """State of one bubble on the host."""
+
+    ident: int
+    vapour_mass: float
+    """m_v [kg] (per metre of depth in 2D)."""
+    volume: float = 0.0
+    """V_b [m^d]."""
+    pressure: float = 0.0
+    """p_b [Pa], absolute."""
+    centroid: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    cells: np.ndarray | None = None
+    """(M, d) global integer indices of its void cells (for the overlap with the next step's voids)."""
+    surface_count: int = 0
+    """Free-surface rows that got p_b this step."""
+    gas_pressure: float = 0.0
+    """m_v R_v T_sat / V_b [Pa]: the ideal gas's pressure at the measured volume (a diagnostic)."""
+    equilibrium_volume: float = 0.0
+    """V_eq = m_v R_v T_sat / p_h [m^d]: the ideal gas's volume at the hydrostatic pressure of the centroid."""
+    initial_pressure: float | None = None
+    """Set for a bubble new this step: m_v is chosen so that p_b is this [Pa] at its measured volume."""
+
+
+def rasterise_voids(points: np.ndarray, dim: int, cell: float, cover: float, spacing: float, pad: int = 3):
+    """Distance field of a particle set on a grid, and the void mask.
+
+    Returns (origin index (d,), distance (shape) [m] from each cell centre to the nearest particle, capped at
+    cover + cell, void mask = distance > cover). Cells are indexed globally, floor(x / cell), so grids of
+    successive steps line up.
+    """
+    x = np.asarray(points, dtype=np.float64)[:, :dim]
+    k = int(np.ceil(cover / cell)) + 1
+    lo = np.floor(x.min(axis=0) / cell).astype(np.int64) - k - pad
+    hi = np.floor(x.max(axis=0) / cell).astype(np.int64) + k + pad + 1
+    shape = tuple(int(v) for v in hi - lo)
+    far = cover + cell
+    dist = np.full(shape, far, dtype=np.float64)
+    base = np.floor(x / cell).astype(np.int64)
+    offsets = np.stack(np.meshgrid(*[np.arange(-k, k + 1)] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
+    for chunk in range(0, len(x), 4096):  # (chunk, stencil) at a time: bounded memory
+        b = base[chunk : chunk + 4096]
+        idx = b[:, None, :] + offsets[None, :, :]  # (m, s, d)
+        centres = (idx + 0.5) * cell
+        d = np.linalg.norm(centres - x[chunk : chunk + 4096, None, :], axis=2)
+        near = d < far
+        flat = np.ravel_multi_index(tuple((idx[near] - lo).T), shape)
+        np.minimum.at(dist.reshape(-1), flat, d[near])
+    return lo, dist, dist > cover
+
+
+class VapourBubbles:
+    """The bubbles of one solver, found every step and written into its surface pressure (module docstring).
+
+    Attributes:
+        bubbles: the current bubbles (Bubble), by stable ident.
+        vented_mass: vapour [kg] that left with the atmosphere (bubbles opening into it, evaporation at the open
+            surface).
+        history: per step (time [s], [(ident, V_b, p_b, centroid, m_v, m_v R_v T_sat / V_b)]) when record=True.
+    """
+
+    def __init__(self, solver, specs=None, *, record: bool = True):
+        p: MPSParams = solver.params
+        self.solver = solver
+        self.params = p
+        self.dim = p.dim
+        l0 = p.particle_spacing
+        self.cell = p.bubble_cell_ratio * l0
+        self.cover = p.bubble_cover_radius * l0
+        self.minimum_cells = p.bubble_minimum_area * l0**p.dim / self.cell**p.dim
+        self.surface_radius = p.radius_number_density * l0
+        self.gas = p.vapour_gas_constant * p.saturation_temperature  # R_v T_sat [J/kg]
+        self.specs = list(specs or [])
+        self.surface_level = float(solver.scene.info.get("surface_level", 0.0))
+        """Height of the open free surface [m] (measured each step) for the hydrostatic reference."""
+        self.bubbles: dict[int, Bubble] = {}
+        self._next_ident = 0
+        self._first = True
+        self.vented_mass = 0.0
+        self.record = record
+        self.history: list = []
+        self._surface_ident = np.full(solver.particle_count, -1, np.int64)  # bubble each surface row bordered
+        self._values = np.zeros(solver.particle_count, np.float32)
+        solver.add_surface_pressure_source(self.fill, graph_safe=False)
+
+    # -- one step -----------------------------------------------------------------------------------------
+    def fill(self) -> None:
+        s = self.solver
+        p = self.params
+        kinds = s.kinds.numpy()
+        active = kinds != INACTIVE
+        x = s.positions_star.numpy()[:, : self.dim].astype(np.float64) + s.origin[: self.dim]
+        lo, dist, void = rasterise_voids(x[active], self.dim, self.cell, self.cover, p.particle_spacing)
+        labels, count = _label(void)
+        sizes = np.bincount(labels.ravel(), minlength=count + 1)
+        atmosphere = _border_labels(labels)
+        candidates = [k for k in range(1, count + 1) if k not in atmosphere and sizes[k] >= self.minimum_cells]
+        self._add_evaporated_mass()
+        new = self._carry(labels, lo, candidates, atmosphere)
+        # volumes, pressures
+        grow = max(self.cover - 0.5 * p.particle_spacing, 0.0)
+        inside = dist > 0.5 * p.particle_spacing
+        for k, b in new.items():
+            mask = labels == k
+            grown = _dilate(mask, grow / self.cell) & inside
+            b.volume = float(grown.sum()) * self.cell**self.dim
+            b.cells = np.argwhere(mask) + lo
+            b.centroid = np.zeros(3)
+            b.centroid[: self.dim] = (b.cells.mean(axis=0) + 0.5) * self.cell
+        self.surface_level = self._open_surface_level(x, kinds, labels, lo, atmosphere, new)
+        for b in new.values():
+            ph = self.hydrostatic_pressure(b.centroid[1])
+            if b.initial_pressure is not None:
+                b.vapour_mass, b.initial_pressure = b.initial_pressure * b.volume / self.gas, None
+            b.gas_pressure = b.vapour_mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
+            v_eq = b.vapour_mass * self.gas / ph
+            b.equilibrium_volume = v_eq
+            b.pressure = ph + p.bubble_stiffness * (v_eq - b.volume) / v_eq if v_eq > 0 else ph
+        self.bubbles = {b.ident: b for b in new.values()}
+        self._write_surface_pressure(x, kinds, labels, lo, new)
+        if self.record:
+            self.history.append(
+                (
+                    s.time,
+                    [
+                        (b.ident, b.volume, b.pressure, b.centroid.copy(), b.vapour_mass, b.gas_pressure)
+                        for b in self.bubbles.values()
+                    ],
+                )
+            )
+
+    def _carry(self, labels, lo, candidates, atmosphere) -> dict[int, Bubble]:
+        """New bubbles (by label) with the vapour mass of the old ones that overlap them."""
+        p = self.params
+        new: dict[int, Bubble] = {}
+        if self._first:
+            self._first = False
+            for spec in self.specs:
+                idx = tuple(np.floor(np.asarray(spec.centre[: self.dim]) / self.cell).astype(np.int64) - lo)
+                k = int(labels[idx]) if all(0 <= i < n for i, n in zip(idx, labels.shape, strict=True)) else 0
+                if k in candidates and k not in new:
+                    new[k] = Bubble(self._new_ident(), 0.0, initial_pressure=spec.pressure)
+                else:
+                    raise ParameterError(f"bubble at {spec.centre}: no void found there at the first step")
+        else:
+            shares: dict[int, float] = {}
+            best: dict[int, tuple[int, int]] = {}  # new label -> (overlap, ident of the old bubble)
+            for b in self.bubbles.values():
+                inside = np.all((b.cells >= lo) & (b.cells < lo + np.array(labels.shape)), axis=1)
+                counts = np.bincount(labels[tuple((b.cells[inside] - lo).T)], minlength=1)
+                total = counts[1:].sum()
+                if total == 0:  # filled by liquid: its vapour condensed (counted as vented, it left the bubbles)
+                    log.info("bubble %d vanished at t = %.6g s", b.ident, self.solver.time)
+                    self.vented_mass += b.vapour_mass
+                    continue
+                for k in np.flatnonzero(counts[1:]) + 1:
+                    share = b.vapour_mass * counts[k] / total
+                    if k in candidates:
+                        shares[k] = shares.get(k, 0.0) + share
+                        if counts[k] > best.get(k, (0, -1))[0]:  # coalescence: the largest overlap keeps its ident
+                            best[k] = (int(counts[k]), b.ident)
+                    else:  # opened into the atmosphere (or shrank below the smallest bubble): vented
+                        self.vented_mass += share
+            for k, m in shares.items():
+                new[k] = Bubble(best[k][1], m)
+        for k in candidates:
+            if k not in new:  # a void that was not there: ambient pressure (it closes again unless fed)
+                new[k] = Bubble(self._new_ident(), 0.0, initial_pressure=p.ambient_pressure)
+        return new
+
+    def hydrostatic_pressure(self, y: float) -> float:
+        """p_0 + rho g (surface level - y) [Pa]: absolute pressure at height y under the open surface at rest."""
+        p = self.params
+        g = p.gravity if "gravity" in self.solver.scene.physics else 0.0
+        return p.ambient_pressure + p.density * g * max(self.surface_level - y, 0.0)
+
+    def _open_surface_level(self, x, kinds, labels, lo, atmosphere, new) -> float:
+        """Height [m] of the open free surface: median height of the fluid's free-surface rows that border the
+        atmosphere above the bubbles (the lowest centroid), plus l0/2 (the surface lies half a spacing beyond
+        the top row); the last value where there are none."""
+        s = self.solver
+        surface = np.flatnonzero((s.free_surface.numpy() != 0) & (kinds == 0))
+        if surface.size == 0 or not atmosphere:
+            return self.surface_level
+        owner = np.zeros(labels.max() + 1, np.int64)
+        for k in atmosphere:
+            owner[k] = k
+        near = _nearest_label(x[surface], labels, owner, lo, self.cell, self.surface_radius, self.dim) > 0
+        y = x[surface[near], 1]
+        floor = min((b.centroid[1] for b in new.values()), default=-np.inf)
+        y = y[y > floor]
+        if y.size == 0:
+            return self.surface_level
+        return float(np.median(y)) + 0.5 * self.params.particle_spacing
+
+    def _new_ident(self) -> int:
+        self._next_ident += 1
+        return self._next_ident - 1
+
+    def _add_evaporated_mass(self) -> None:
+        """The vapour the last step's interface rule made (warp_mps.phase_change): absorbed / h_fg into the bubble
+        each row bordered at that step's fill, or the atmosphere."""
+        pc = self.solver.phase_change
+        if pc is None:
+            return
+        mass = pc.absorbed.numpy().astype(np.float64) / self.params.latent_heat
+        if not mass.any():
+            return
+        ids = self._surface_ident
+        for ident, b in self.bubbles.items():
+            b.vapour_mass += float(mass[ids == ident].sum())
+        self.vented_mass += float(mass[ids < 0].sum())
+
+    def _write_surface_pressure(self, x, kinds, labels, lo, new) -> None:
+        s = self.solver
+        p = self.params
+        surface = np.flatnonzero((s.free_surface.numpy() != 0) & ((kinds == 0) | (kinds == 1)))
+        self._surface_ident[:] = -1
+        self._values[:] = 0.0
+        if surface.size and new:
+            owner = np.zeros(labels.max() + 1, np.int64)  # label -> bubble label (0 = none)
+            for k in new:
+                owner[k] = k
+            nearest = _nearest_label(x[surface], labels, owner, lo, self.cell, self.surface_radius, self.dim)
+            for k, b in new.items():
+                rows = surface[nearest == k]
+                b.surface_count = len(rows)
+                self._values[rows] = b.pressure - p.ambient_pressure
+                self._surface_ident[rows] = b.ident
+        sp = s.surface_pressure
+        current = sp.numpy().copy()
+        sp.assign(current + self._values)
+
+
+def _label(void):
+    from scipy import ndimage
+
+    return ndimage.label(void)  # face connectivity: voids touching at a corner stay apart
+
+
+def _border_labels(labels) -> set[int]:
+    edges = []
+    for axis in range(labels.ndim):
+        edges.append(np.take(labels, 0, axis=axis).ravel())
+        edges.append(np.take(labels, -1, axis=axis).ravel())
+    return set(np.unique(np.concatenate(edges)).tolist()) - {0}
+
+
+def _dilate(mask, radius_cells: float):
+    if radius_cells <= 0.0:
+        return mask
+    from scipy import ndimage
+
+    r = int(np.ceil(radius_cells))
+    grid = np.stack(np.meshgrid(*[np.arange(-r, r + 1)] * mask.ndim, indexing="ij"))
+    ball = (grid**2).sum(axis=0) <= radius_cells**2 + 1e-9
+    return ndimage.binary_dilation(mask, structure=ball)
+
+
+def _nearest_label(points, labels, owner, lo, cell, radius, dim) -> np.ndarray:
+    """For each point, the bubble label (owner[label]) of the nearest labelled void cell within radius, else 0."""
+    k = int(np.ceil(radius / cell))
+    offsets = np.stack(np.meshgrid(*[np.arange(-k, k + 1)] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
+    base = np.floor(points / cell).astype(np.int64) - lo
+    idx = base[:, None, :] + offsets[None, :, :]
+    shape = np.array(labels.shape)
+    ok = np.all((idx >= 0) & (idx < shape), axis=2)
+    idx = np.where(ok[..., None], idx, 0)
+    lab = owner[labels[tuple(np.moveaxis(idx, 2, 0))]]
+    d = np.linalg.norm((idx + lo + 0.5) * cell - points[:, None, :], axis=2)
+    d = np.where(ok & (labels[tuple(np.moveaxis(idx, 2, 0))] > 0) & (d < radius), d, np.inf)
+    best = np.argmin(d, axis=1)
+    found = np.isfinite(d[np.arange(len(points)), best])
+    return np.where(found, lab[np.arange(len(points)), best], 0)
+
+
+def with_bubbles(scene, params: MPSParams, bubbles, *, surface_level: float | None = None):
+    """A copy of `scene` with vapour bubbles cut out of its liquid and declared ('bubbles').
+
+    Args:
+        scene: a Scene with fluid (e.g. still_water).
+        params: the run's parameters (gravity, density, ambient pressure).
+        bubbles: [(centre (d,), radius)] [m]: fluid particles whose centre lies within radius of centre leave.
+        surface_level: height of the open free surface [m] for the hydrostatic initial pressure; None: the top
+            fluid row + l0/2.
+
+    Each bubble's initial pressure is p_0 + rho g (surface_level - centre_y) (hydrostatic at its centre; surface
+    tension, engineer A's, would add sigma / R).
+    """
+    l0 = params.particle_spacing
+    fluid = scene.kinds == 0
+    keep = np.ones(scene.particle_count, bool)
+    if surface_level is None:
+        surface_level = float(scene.positions[fluid, 1].max()) + 0.5 * l0
+    g = params.gravity if "gravity" in scene.physics else 0.0
+    specs = []
+    for centre, radius in bubbles:
+        c = np.zeros(3)
+        c[: params.dim] = centre
+        if radius < l0:
+            raise ParameterError(f"bubble radius = {radius!r}: must be >= one particle spacing ({l0:g} m)")
+        inside = fluid & (np.linalg.norm(scene.positions.astype(np.float64) - c, axis=1) < radius)
+        keep &= ~inside
+        depth = surface_level - c[1]
+        specs.append(BubbleSpec(tuple(c[: params.dim]), radius, params.ambient_pressure + params.density * g * depth))
+    info = {**scene.info, "removed": int((~keep).sum()), "surface_level": surface_level}
+    extra = {}
+    if scene.temperature is not None:
+        extra["temperature"] = scene.temperature[keep]
+    if scene.thermal_conditions is not None:
+        extra["thermal_conditions"] = np.asarray(scene.thermal_conditions)[keep]
+    if scene.wall_depth is not None:
+        extra["wall_depth"] = scene.wall_depth[keep]
+    if scene.moving_indices is not None:
+        raise ParameterError("with_bubbles: scenes with moving walls are not supported")
+    return dataclasses.replace(
+        scene,
+        positions=scene.positions[keep],
+        velocities=scene.velocities[keep],
+        kinds=scene.kinds[keep],
+        physics=scene.physics | {"bubbles"},
+        info=info,
+        bubbles=specs,
+        **extra,
+    )
+
+
+def settled(scene, params: MPSParams, *, duration: float, device="cpu"):
+    """A copy of `scene` with the positions and velocities after `duration` [s] of its own run: MPS builds the
+    hydrostatic pressure by compressing the liquid over ~0.1 s (relaxed source of eq. 10), so a bubble cut into
+    liquid at rest under P = 0 would meet a pressure that is not there yet."""
+    from .solver import MPSSolver
+
+    solver = MPSSolver(scene, params, device=device)
+    solver.advance_to(duration)
+    snap = solver.snapshot()
+    return dataclasses.replace(
+        scene,
+        positions=snap["positions"].astype(np.float32),
+        velocities=snap["velocities"].astype(np.float32),
+        info={**scene.info, "settled": duration},
+    )
