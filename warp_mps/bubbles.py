@@ -28,7 +28,7 @@ import numpy as np
 
 from .params import MPSParams, ParameterError
 
-__all__ = ["BubbleSpec", "Bubble", "VapourBubbles", "with_bubbles", "rasterise_voids", "settled"]
+__all__ = ["BubbleSpec", "Bubble", "VapourBubbles", "Voids", "find_voids", "rasterise_voids", "settled", "with_bubbles"]
 
 log = logging.getLogger(__name__)
 
@@ -69,6 +69,49 @@ class Bubble:
     """Set for a bubble new this step: m_v is chosen so that p_b is this [Pa] at its measured volume."""
 
 
+@dataclass
+class Voids:
+    """The voids of a particle set (find_voids)."""
+
+    origin: np.ndarray
+    """Global index of the grid's first cell (cells are floor(x / cell))."""
+    labels: np.ndarray
+    """Component label of every grid cell (0: covered)."""
+    bubbles: list[int]
+    """Labels of the bubbles: not touching the grid's border, at least bubble_minimum_area."""
+    atmosphere: set[int]
+    """Labels of the components touching the border."""
+    volumes: dict[int, float]
+    """V_b [m^d] of each bubble label."""
+    centroids: dict[int, np.ndarray]
+    """(d,) centroid [m] of each bubble's void cells."""
+    cells: dict[int, np.ndarray]
+    """(M, d) global cell indices of each bubble's void."""
+
+
+def find_voids(points: np.ndarray, params: MPSParams) -> Voids:
+    """Steps 1-3 of the module docstring on (N, >= d) particle positions [m] (fluid and walls)."""
+    dim = params.dim
+    l0 = params.particle_spacing
+    cell = params.bubble_cell_ratio * l0
+    cover = params.bubble_cover_radius * l0
+    lo, dist, void = rasterise_voids(points, dim, cell, cover, l0)
+    labels, count = _label(void)
+    sizes = np.bincount(labels.ravel(), minlength=count + 1)
+    atmosphere = _border_labels(labels)
+    minimum = params.bubble_minimum_area * l0**dim / cell**dim
+    bubbles = [k for k in range(1, count + 1) if k not in atmosphere and sizes[k] >= minimum]
+    grow = max(cover - 0.5 * l0, 0.0)
+    inside = dist > 0.5 * l0
+    volumes, centroids, cells = {}, {}, {}
+    for k in bubbles:
+        mask = labels == k
+        volumes[k] = float((_dilate(mask, grow / cell) & inside).sum()) * cell**dim
+        cells[k] = np.argwhere(mask) + lo
+        centroids[k] = (cells[k].mean(axis=0) + 0.5) * cell
+    return Voids(lo, labels, bubbles, atmosphere, volumes, centroids, cells)
+
+
 def rasterise_voids(points: np.ndarray, dim: int, cell: float, cover: float, spacing: float, pad: int = 3):
     """Distance field of a particle set on a grid, and the void mask.
 
@@ -102,7 +145,8 @@ class VapourBubbles:
     Attributes:
         bubbles: the current bubbles (Bubble), by stable ident.
         vented_mass: vapour [kg] that left with the atmosphere (bubbles opening into it, evaporation at the open
-            surface).
+            surface), or condensed as a bubble filled.
+        created_mass: vapour [kg] given to voids that appeared without overlapping a bubble (at p_0: a cavity).
         history: per step (time [s], [(ident, V_b, p_b, centroid, m_v, m_v R_v T_sat / V_b)]) when record=True.
     """
 
@@ -113,8 +157,6 @@ class VapourBubbles:
         self.dim = p.dim
         l0 = p.particle_spacing
         self.cell = p.bubble_cell_ratio * l0
-        self.cover = p.bubble_cover_radius * l0
-        self.minimum_cells = p.bubble_minimum_area * l0**p.dim / self.cell**p.dim
         self.surface_radius = p.radius_number_density * l0
         self.gas = p.vapour_gas_constant * p.saturation_temperature  # R_v T_sat [J/kg]
         self.specs = list(specs or [])
@@ -124,6 +166,7 @@ class VapourBubbles:
         self._next_ident = 0
         self._first = True
         self.vented_mass = 0.0
+        self.created_mass = 0.0
         self.record = record
         self.history: list = []
         self._surface_ident = np.full(solver.particle_count, -1, np.int64)  # bubble each surface row bordered
@@ -137,28 +180,22 @@ class VapourBubbles:
         kinds = s.kinds.numpy()
         active = kinds != INACTIVE
         x = s.positions_star.numpy()[:, : self.dim].astype(np.float64) + s.origin[: self.dim]
-        lo, dist, void = rasterise_voids(x[active], self.dim, self.cell, self.cover, p.particle_spacing)
-        labels, count = _label(void)
-        sizes = np.bincount(labels.ravel(), minlength=count + 1)
-        atmosphere = _border_labels(labels)
-        candidates = [k for k in range(1, count + 1) if k not in atmosphere and sizes[k] >= self.minimum_cells]
+        voids = find_voids(x[active], p)
+        lo, labels, candidates, atmosphere = voids.origin, voids.labels, voids.bubbles, voids.atmosphere
         self._add_evaporated_mass()
+        self._starting = self._first
         new = self._carry(labels, lo, candidates, atmosphere)
-        # volumes, pressures
-        grow = max(self.cover - 0.5 * p.particle_spacing, 0.0)
-        inside = dist > 0.5 * p.particle_spacing
         for k, b in new.items():
-            mask = labels == k
-            grown = _dilate(mask, grow / self.cell) & inside
-            b.volume = float(grown.sum()) * self.cell**self.dim
-            b.cells = np.argwhere(mask) + lo
+            b.volume, b.cells = voids.volumes[k], voids.cells[k]
             b.centroid = np.zeros(3)
-            b.centroid[: self.dim] = (b.cells.mean(axis=0) + 0.5) * self.cell
+            b.centroid[: self.dim] = voids.centroids[k]
         self.surface_level = self._open_surface_level(x, kinds, labels, lo, atmosphere, new)
         for b in new.values():
             ph = self.hydrostatic_pressure(b.centroid[1])
             if b.initial_pressure is not None:
                 b.vapour_mass, b.initial_pressure = b.initial_pressure * b.volume / self.gas, None
+                if not self._starting:
+                    self.created_mass += b.vapour_mass
             b.gas_pressure = b.vapour_mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
             v_eq = b.vapour_mass * self.gas / ph
             b.equilibrium_volume = v_eq
@@ -208,8 +245,11 @@ class VapourBubbles:
                             best[k] = (int(counts[k]), b.ident)
                     else:  # opened into the atmosphere (or shrank below the smallest bubble): vented
                         self.vented_mass += share
-            for k, m in shares.items():
-                new[k] = Bubble(best[k][1], m)
+            taken: set[int] = set()  # a split: the part with the largest overlap keeps the ident, the rest get new ones
+            for k in sorted(shares, key=lambda k: -best[k][0]):
+                ident = best[k][1] if best[k][1] not in taken else self._new_ident()
+                taken.add(ident)
+                new[k] = Bubble(ident, shares[k])
         for k in candidates:
             if k not in new:  # a void that was not there: ambient pressure (it closes again unless fed)
                 new[k] = Bubble(self._new_ident(), 0.0, initial_pressure=p.ambient_pressure)
@@ -387,3 +427,99 @@ def settled(scene, params: MPSParams, *, duration: float, device="cpu"):
         velocities=snap["velocities"].astype(np.float32),
         info={**scene.info, "settled": duration},
     )
+
+
+def nose_radius(cells: np.ndarray, cell: float, fit_width: float) -> float:
+    """Radius of curvature [m] of a bubble's nose: a parabola y = a - (x - b)^2 / (2 R) fitted (least squares) to
+    the top edge of its void cells (2D; the highest void cell of each cell column) within fit_width of the
+    column of the highest point; nan when it is not convex there."""
+    ix, iy = cells[:, 0], cells[:, 1]
+    cols = np.unique(ix)
+    top = np.array([iy[ix == c].max() for c in cols])
+    xs, ys = (cols + 0.5) * cell, (top + 1.0) * cell  # the upper face of the top cell
+    x_top = xs[np.argmax(ys)] if len(xs) else 0.0
+    centre = 0.5 * (xs.min() + xs.max())
+    near = np.abs(xs - 0.5 * (x_top + centre)) <= fit_width
+    if near.sum() < 4:
+        return float("nan")
+    c2 = np.polyfit(xs[near], ys[near], 2)[0]
+    return float(-1.0 / (2.0 * c2)) if c2 < 0 else float("nan")
+
+
+def rise_run(
+    *,
+    spacing: float = 0.001,
+    radius: float = 0.01,
+    end_time: float = 0.25,
+    width: float = 0.1,
+    depth: float = 0.15,
+    height: float = 0.035,
+    settle: float = 0.2,
+    time_step_max: float = 4.0e-4,
+    frames: int = 0,
+    device="cpu",
+) -> dict:
+    """A 2D bubble of `radius` [m] centred `height` above the bed of a still tank (width x depth) [m], water at
+    100 C (rho 958 kg/m^3, nu 2.94e-7 m^2/s), no surface tension; run to end_time [s] (issue 9, item 5). The step is
+    capped at time_step_max [s]: the still tank's surface waves, sqrt(g h) ~ 1 m/s, must keep a Courant number
+    below ~0.5 (at l0 = 1 mm and 1 ms the settling run diverges).
+
+    Returns histories (times, centroid, velocity = d y_c / dt by central differences of the largest bubble's
+    centroid, nose_radius, volume, count), the averaging window (the second half of the time before the nose
+    comes within 3 R of the surface or the bubble splits), rise_velocity and reference = 0.5 sqrt(g R_nose) over
+    it, steps, and `frames` snapshots (time, positions, kinds)."""
+    from .scenes import build_scene
+    from .solver import MPSSolver
+
+    p = MPSParams(
+        particle_spacing=spacing, density=958.0, kinematic_viscosity=2.82e-4 / 958.0, time_step_max=time_step_max
+    )
+    scene = build_scene("still_water", p, water_depth=depth, tank_width=width, tank_height=depth + 0.05)
+    scene = settled(scene, p, duration=settle, device=device)
+    scene = with_bubbles(scene, p, [((0.5 * width, height), radius)], surface_level=depth)
+    solver = MPSSolver(scene, p, device=device)
+    cell = p.bubble_cell_ratio * spacing
+    times, centroid, nose, volume, count, snaps = [], [], [], [], [], []
+    frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
+    steps = 0
+    while solver.time < end_time - 1e-12:
+        solver.step()
+        steps += 1
+        bubbles = solver.bubbles.bubbles
+        if not bubbles:
+            break
+        big = max(bubbles.values(), key=lambda b: b.volume)
+        times.append(solver.time)
+        centroid.append(big.centroid[:2].copy())
+        nose.append(nose_radius(big.cells, cell, 0.5 * radius))
+        volume.append(big.volume)
+        count.append(len(bubbles))
+        if frame_times and solver.time >= frame_times[0] - 1e-12:
+            frame_times.pop(0)
+            snap = solver.snapshot()
+            snaps.append((solver.time, snap["positions"], snap["kinds"]))
+    times, centroid = np.array(times), np.array(centroid)
+    nose, volume, count = np.array(nose), np.array(volume), np.array(count)
+    velocity = np.gradient(centroid[:, 1], times) if len(times) > 2 else np.zeros(len(times))
+    # the rise before the nose nears the surface (3 R) or the bubble splits
+    top = centroid[:, 1] + radius
+    ok = (top < depth - 3.0 * radius) & (count == 1)
+    end = int(np.argmin(ok)) if not ok.all() else len(ok)
+    window = np.zeros(len(times), bool)
+    window[end // 2 : end] = True
+    finite = window & np.isfinite(nose)
+    mean_nose = float(np.mean(nose[finite])) if finite.any() else float("nan")
+    return {
+        "times": times,
+        "centroid": centroid,
+        "velocity": velocity,
+        "nose_radius": nose,
+        "volume": volume,
+        "count": count,
+        "window": window,
+        "rise_velocity": float(np.mean(velocity[window])) if window.any() else float("nan"),
+        "mean_nose_radius": mean_nose,
+        "reference": 0.5 * float(np.sqrt(p.gravity * mean_nose)),
+        "steps": steps,
+        "frames": snaps,
+    }

@@ -1,0 +1,197 @@
+"""Vapour bubbles (issue 9): the void measure against exact lattice areas and volumes, a bubble at depth held by its
+hydrostatic pressure, vapour mass conserved through coalescence and venting."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import warp as wp
+
+from warp_mps import MPSParams, MPSSolver, build_scene
+from warp_mps.bubbles import find_voids, settled, with_bubbles
+
+wp.config.log_level = wp.LOG_WARNING
+
+
+def _holed_lattice(dim: int, radius: float, jitter: float = 0.0, seed: int = 0):
+    """A lattice of unit spacing at (k + 1/2) with the points within `radius` of an off-lattice centre removed."""
+    n = int(2 * radius + 12)
+    axis = np.arange(n) + 0.5
+    points = np.stack(np.meshgrid(*[axis] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
+    centre = np.full(dim, n / 2 + 0.13)
+    inside = np.linalg.norm(points - centre, axis=1) < radius
+    kept = points[~inside]
+    if jitter:
+        kept = kept + np.random.default_rng(seed).uniform(-jitter, jitter, kept.shape)
+    return kept, centre, int(inside.sum())
+
+
+@pytest.mark.parametrize("dim, radius", [(2, 3.0), (2, 5.0), (2, 8.0), (2, 12.3), (3, 3.0), (3, 4.5), (3, 6.2)])
+def test_void_volume_of_a_lattice_hole(dim, radius):
+    # Exact: the hole left by removing N lattice points has the volume of their N cells, N l0^d (a wall surface lies
+    # half a spacing beyond the last particles, the same convention). On cells of l0 / 2 aligned with the lattice
+    # the measure is exactly that (bound 1e-9). Against the disc / ball pi R^2 (4/3 pi R^3): the lattice's own
+    # quantisation of the circle, bound 0.3 / (R / l0) relative in 2D (measured 6.1 / 3.1 / 1.5 / 0.3 % at R = 3,
+    # 5, 8, 12.3 l0) and 0.15 / (R / l0) in 3D (4.3 / 1.1 / 0.8 %). The centroid: within 0.05 l0.
+    p = MPSParams(dim=dim, particle_spacing=1.0)
+    points, centre, removed = _holed_lattice(dim, radius)
+    voids = find_voids(points, p)
+    assert len(voids.bubbles) == 1, voids.bubbles
+    k = voids.bubbles[0]
+    volume = voids.volumes[k]
+    assert abs(volume / removed - 1.0) < 1e-9, (volume, removed)
+    exact = math.pi * radius**2 if dim == 2 else 4.0 / 3.0 * math.pi * radius**3
+    bound = (0.3 if dim == 2 else 0.15) / radius
+    assert abs(volume / exact - 1.0) < bound, f"V / exact = {volume / exact:.4f}, bound {bound:.3f}"
+    assert np.abs(voids.centroids[k] - centre).max() < 0.05
+
+
+def test_void_volume_with_disorder():
+    # Particles moved by up to +-0.1 l0: the void ends at the innermost particles, so the measure is low by about
+    # the mean inward displacement over the perimeter, ~0.05 l0 x 2 pi R / (pi R^2) = 0.1 / R (measured 7.1 / 3.7 /
+    # 2.8 % at R = 5 / 8 / 12.3 l0): bound 0.4 / R below, never above the exact cells; no spurious bubble.
+    p = MPSParams(particle_spacing=1.0)
+    for radius in (5.0, 8.0, 12.3):
+        points, _, removed = _holed_lattice(2, radius, jitter=0.1, seed=3)
+        voids = find_voids(points, p)
+        assert len(voids.bubbles) == 1
+        ratio = voids.volumes[voids.bubbles[0]] / removed
+        assert 1.0 - 0.4 / radius < ratio <= 1.0, f"R = {radius}: V / N l0^2 = {ratio:.4f}"
+
+
+L0 = 0.002
+RADIUS = 0.01
+
+
+@pytest.fixture(scope="module")
+def settled_tank():
+    """Still water 100 mm deep in a tank 80 mm wide at l0 = 2 mm, run 0.2 s so the hydrostatic pressure is built."""
+    p = MPSParams(particle_spacing=L0)
+    scene = build_scene("still_water", p, water_depth=0.1, tank_width=0.08, tank_height=0.12)
+    return p, settled(scene, p, duration=0.2)
+
+
+def test_bubble_at_depth_holds_its_hydrostatic_pressure(settled_tank):
+    # A bubble of R = 10 mm (5 l0) centred at depth d = 50 mm: p_b = p_0 + rho g d (490 Pa gauge) with d the depth of
+    # its centroid as it starts to rise; bound 10 % of rho g d (the breathing term K (V_eq - V_b) / V_eq, measured
+    # < 4 %). It does not collapse: V_b / V_0 > 0.8 over 20 ms (measured 0.89), where the same void without the gas
+    # pressure (P = 0 on its surface, the default free surface) loses more than half its volume.
+    p, scene = settled_tank
+    with_gas = with_bubbles(scene, p, [((0.04, 0.05), RADIUS)], surface_level=0.1)
+    solver = MPSSolver(with_gas, p, device="cpu")
+    g = p.density * p.gravity
+    v0 = None
+    while solver.time < 0.02 - 1e-12:
+        solver.step()
+        (b,) = solver.bubbles.bubbles.values()
+        v0 = v0 or b.volume
+        depth = solver.bubbles.surface_level - b.centroid[1]
+        gauge = b.pressure - p.ambient_pressure
+        assert abs(gauge - g * depth) < 0.1 * g * depth, f"t = {solver.time:.4f}: p_b - p_0 = {gauge:.1f}"
+        assert b.volume / v0 > 0.8, f"t = {solver.time:.4f}: V_b / V_0 = {b.volume / v0:.3f}"
+    # the same void, no gas: the default free surface at P = 0
+    void = with_bubbles(scene, p, [((0.04, 0.05), RADIUS)], surface_level=0.1)
+    void.physics = void.physics - {"bubbles"}
+    plain = MPSSolver(void, p, device="cpu")
+    volumes = []
+    while plain.time < 0.02 - 1e-12:
+        plain.step()
+        kinds = plain.kinds.numpy()
+        v = find_voids(plain.positions.numpy()[kinds != 3], p)
+        volumes.append(sum(v.volumes.values()))
+    assert min(volumes) < 0.5 * v0, f"P = 0 void: V / V_0 = {min(volumes) / v0:.3f}"
+
+
+def test_vapour_mass_is_conserved_as_bubbles_rise_split_and_vent(settled_tank):
+    # Two bubbles (R = 7 mm) 15 mm under the surface rise, split (particle noise) and open into the atmosphere
+    # (measured: half the vapour vented by 53 ms, 92 % by 67 ms). The vapour is carried by overlap, so sum m_v +
+    # vented = the initial mass + what new voids (cavities, at p_0) were given, at every step (no phase change
+    # here); round-off bound 1e-9. Nothing crashes.
+    p, scene = settled_tank
+    two = with_bubbles(scene, p, [((0.031, 0.085), 0.007), ((0.049, 0.085), 0.007)], surface_level=0.1)
+    solver = MPSSolver(two, p, device="cpu")
+    solver.step()
+    total = sum(b.vapour_mass for b in solver.bubbles.bubbles.values())
+    while solver.time < 0.07 - 1e-12:
+        solver.step()
+        vb = solver.bubbles
+        mass = sum(b.vapour_mass for b in vb.bubbles.values()) + vb.vented_mass - vb.created_mass
+        assert abs(mass / total - 1.0) < 1e-9, (solver.time, mass, total)
+    assert solver.bubbles.vented_mass > 0.5 * total, solver.bubbles.vented_mass / total
+
+
+class _Stub:
+    """The few solver attributes VapourBubbles reads, over a fixed particle set (no dynamics)."""
+
+    def __init__(self, params, points):
+        n = len(points)
+        self.params = params
+        self.particle_count = n
+        self.origin = np.zeros(3)
+        self.scene = type("S", (), {"physics": frozenset(), "info": {}})()
+        self.phase_change = None
+        self.time = 0.0
+        self.surface_pressure = wp.zeros(n, dtype=float, device="cpu")
+        self.set(points)
+
+    def set(self, points):
+        x = np.zeros((len(points), 3), np.float32)
+        x[:, :2] = points
+        self.positions_star = wp.array(x, dtype=wp.vec3, device="cpu")
+        self.kinds = wp.zeros(len(points), dtype=wp.int8, device="cpu")
+        self.free_surface = wp.zeros(len(points), dtype=wp.uint8, device="cpu")
+
+    def add_surface_pressure_source(self, fill, graph_safe):
+        assert not graph_safe
+
+
+def test_coalescence_and_venting_carry_the_vapour():
+    # Bookkeeping on fixed particle sets (l0 = 1): two holes; then one hole covering both (coalescence: one bubble
+    # with the sum of the masses, the larger one's ident); then that hole opened to the border (vented: mass moves
+    # to vented_mass). Exact up to float64 round-off.
+    from warp_mps.bubbles import BubbleSpec, VapourBubbles
+
+    p = MPSParams(particle_spacing=1.0, gravity=0.0)
+    n = 40
+    axis = np.arange(n) + 0.5
+    grid = np.stack(np.meshgrid(axis, axis, indexing="ij"), axis=-1).reshape(-1, 2)
+
+    def holes(*discs):
+        keep = np.ones(len(grid), bool)
+        for c, r in discs:
+            keep &= np.linalg.norm(grid - np.asarray(c), axis=1) >= r
+        return grid[keep]
+
+    first = holes(((14.0, 20.0), 5.0), ((27.0, 20.0), 4.0))
+    stub = _Stub(p, first)
+    specs = [BubbleSpec((14.0, 20.0), 5.0, 2.0e5), BubbleSpec((27.0, 20.0), 4.0, 1.0e5)]
+    vb = VapourBubbles(stub, specs)
+    vb.fill()
+    masses = {b.ident: b.vapour_mass for b in vb.bubbles.values()}
+    assert len(masses) == 2 and masses[0] > masses[1] > 0
+    merged = holes(((14.0, 20.0), 5.0), ((27.0, 20.0), 4.0), ((20.5, 20.0), 3.0))
+    stub.set(merged)
+    vb._values = np.zeros(len(merged), np.float32)
+    stub.surface_pressure = wp.zeros(len(merged), dtype=float, device="cpu")
+    vb._surface_ident = np.full(len(merged), -1, np.int64)
+    vb.fill()
+    (b,) = vb.bubbles.values()
+    assert b.ident == 0
+    assert abs(b.vapour_mass / (masses[0] + masses[1]) - 1.0) < 1e-12
+    opened = holes(
+        ((14.0, 20.0), 5.0),
+        ((27.0, 20.0), 4.0),
+        ((20.5, 20.0), 3.0),
+        ((20.5, 25.0), 3.0),
+        ((20.5, 30.0), 3.0),
+        ((20.5, 40), 8),
+    )
+    stub.set(opened)
+    vb._values = np.zeros(len(opened), np.float32)
+    stub.surface_pressure = wp.zeros(len(opened), dtype=float, device="cpu")
+    vb._surface_ident = np.full(len(opened), -1, np.int64)
+    vb.fill()
+    assert not vb.bubbles
+    assert abs(vb.vented_mass / (masses[0] + masses[1]) - 1.0) < 1e-12

@@ -1,0 +1,85 @@
+"""Issue 9, item 5: a single 2D vapour bubble rising in quiescent water, against the plane cap-bubble result
+U = 0.5 sqrt(g R_nose) (Collins 1965; Davies & Taylor 1950), R_nose the radius of curvature of the bubble's nose
+measured from the run (a parabola fitted to the void's top edge).
+
+Water 958 kg/m^3, nu 2.94e-7 m^2/s (mu 2.82e-4 Pa s), no surface tension (Eo = rho g D^2 / sigma = 41 at D = 16 mm:
+negligible); bubble radius R = 8 mm, l0 = 1 mm, tank 80 x 100 mm, bubble centre 25 mm above the bed; the still
+water is settled for 0.2 s before the bubble is cut in. Prints the rise history and the comparison; writes
+docs/boiling/bubble_rise.png and bubble_rise_frames.png.
+
+    PYTHONPATH=$PWD python tools/bubble_rise.py [--spacing 0.001] [--end-time 0.25]
+"""
+
+import argparse
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import warp as wp  # noqa: E402
+
+from warp_mps.bubbles import rise_run  # noqa: E402
+
+wp.config.log_level = wp.LOG_WARNING
+
+parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+parser.add_argument("--spacing", type=float, default=0.001)
+parser.add_argument("--radius", type=float, default=0.008)
+parser.add_argument("--end-time", type=float, default=0.3)
+parser.add_argument("--width", type=float, default=0.08)
+parser.add_argument("--depth", type=float, default=0.1)
+parser.add_argument("--height", type=float, default=0.025)
+parser.add_argument("--out", default="docs/boiling")
+args = parser.parse_args()
+
+t0 = time.time()
+run = rise_run(
+    spacing=args.spacing,
+    radius=args.radius,
+    end_time=args.end_time,
+    width=args.width,
+    depth=args.depth,
+    height=args.height,
+    frames=6,
+)
+print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
+t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]
+print("   t [s]   y_c [mm]   U [m/s]   R_nose [mm]   0.5 sqrt(g R_nose)   V_b / V_0   bubbles")
+for i in range(0, len(t), max(1, len(t) // 25)):
+    ref = 0.5 * np.sqrt(9.81 * rn[i]) if np.isfinite(rn[i]) else np.nan
+    print(
+        f"  {t[i]:6.3f}   {y[i] * 1e3:7.2f}   {u[i]:7.4f}   {rn[i] * 1e3:8.2f}   {ref:10.4f}   "
+        f"{run['volume'][i] / run['volume'][0]:8.3f}   {run['count'][i]}"
+    )
+w = run["window"]
+print(
+    f"window {t[w][0]:.3f}-{t[w][-1]:.3f} s: mean U = {run['rise_velocity']:.4f} m/s, mean R_nose = "
+    f"{run['mean_nose_radius'] * 1e3:.2f} mm, 0.5 sqrt(g R_nose) = {run['reference']:.4f} m/s, "
+    f"ratio {run['rise_velocity'] / run['reference']:.3f}; 0.5 sqrt(g R_0) = {0.5 * np.sqrt(9.81 * args.radius):.4f}"
+)
+fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+a1.plot(t, u, label="MPS: d y_c / dt")
+a1.plot(t, 0.5 * np.sqrt(9.81 * rn), "--", label=r"$0.5\sqrt{g R_{nose}}$ (Collins 1965)")
+a1.axvspan(t[w][0], t[w][-1], color="0.9")
+a1.set_xlabel("t [s]")
+a1.set_ylabel("rise velocity [m/s]")
+a1.legend()
+a2.plot(t, y * 1e3)
+a2.set_xlabel("t [s]")
+a2.set_ylabel("centroid height [mm]")
+fig.tight_layout()
+fig.savefig(f"{args.out}/bubble_rise.png", dpi=120)
+frames = run["frames"]
+fig, axes = plt.subplots(1, len(frames), figsize=(2.2 * len(frames), 3.6))
+for ax, (tf, x, kinds) in zip(axes, frames, strict=True):
+    f = kinds == 0
+    ax.scatter(x[f, 0] * 1e3, x[f, 1] * 1e3, s=0.3, c="tab:blue")
+    ax.scatter(x[~f, 0] * 1e3, x[~f, 1] * 1e3, s=0.3, c="0.5")
+    ax.set_aspect("equal")
+    ax.set_title(f"t = {tf:.3f} s", fontsize=8)
+    ax.set_xticks([])
+    ax.set_yticks([])
+fig.tight_layout()
+fig.savefig(f"{args.out}/bubble_rise_frames.png", dpi=120)
