@@ -30,12 +30,14 @@ class PhaseChangeConstants:
     latent_capacity: float  # rho_l h_fg V_i [J]: the latent heat that evaporates one particle
     park_origin: wp.vec3  # where slot 0 parks [m] (kernels.inflow.parked_position)
     park_pitch: float  # [m], more than the search radius
+    masked: int  # 1: only rows with interface[i] != 0 are interfaces (bubbles' surfaces, not the open surface)
 
 
 @wp.kernel
 def absorb_interface_heat(
     c: PhaseChangeConstants,
     free_surface: wp.array[wp.uint8],
+    interface: wp.array[wp.uint8],
     kinds: wp.array[wp.int8],
     temperature: wp.array[float],
     compensation: wp.array[float],
@@ -56,6 +58,8 @@ def absorb_interface_heat(
     evaporated[i] = 0
     absorbed[i] = 0.0
     if kinds[i] != FLUID or free_surface[i] == wp.uint8(0):
+        return
+    if c.masked != 0 and interface[i] == wp.uint8(0):
         return
     q = c.heat_capacity * (temperature[i] - c.saturation_temperature)
     e = latent[i] + q

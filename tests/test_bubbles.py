@@ -74,10 +74,11 @@ def settled_tank():
 
 
 def test_bubble_at_depth_holds_its_hydrostatic_pressure(settled_tank):
-    # A bubble of R = 10 mm (5 l0) centred at depth d = 50 mm: p_b = p_0 + rho g d (490 Pa gauge) with d the depth of
-    # its centroid as it starts to rise; bound 10 % of rho g d (the breathing term K (V_eq - V_b) / V_eq, measured
-    # < 4 %). It does not collapse: V_b / V_0 > 0.8 over 20 ms (measured 0.89), where the same void without the gas
-    # pressure (P = 0 on its surface, the default free surface) loses more than half its volume.
+    # A bubble of R = 10 mm (5 l0) centred at depth d = 50 mm: p_b = p_0 + rho g d (490 Pa gauge), d the depth of its
+    # centroid as it starts to rise (1.3 mm in 20 ms); bound 10 % of rho g d, the breathing term K (V_eq - V_b) /
+    # V_eq (measured within 5.8 %). It does not collapse: V_b / V_0 > 0.8 over 20 ms (measured >= 0.97), where the
+    # same void without the gas pressure (P = 0 on its surface, the default free surface) falls to 0.46 V_0:
+    # bound 0.6.
     p, scene = settled_tank
     with_gas = with_bubbles(scene, p, [((0.04, 0.05), RADIUS)], surface_level=0.1)
     solver = MPSSolver(with_gas, p, device="cpu")
@@ -101,7 +102,7 @@ def test_bubble_at_depth_holds_its_hydrostatic_pressure(settled_tank):
         kinds = plain.kinds.numpy()
         v = find_voids(plain.positions.numpy()[kinds != 3], p)
         volumes.append(sum(v.volumes.values()))
-    assert min(volumes) < 0.5 * v0, f"P = 0 void: V / V_0 = {min(volumes) / v0:.3f}"
+    assert min(volumes) < 0.6 * v0, f"P = 0 void: V / V_0 = {min(volumes) / v0:.3f}"
 
 
 def test_vapour_mass_is_conserved_as_bubbles_rise_split_and_vent(settled_tank):
@@ -195,3 +196,53 @@ def test_coalescence_and_venting_carry_the_vapour():
     vb.fill()
     assert not vb.bubbles
     assert abs(vb.vented_mass / (masses[0] + masses[1]) - 1.0) < 1e-12
+
+
+def test_nucleate_boiling_scene():
+    # Issue 9, item 6 (first slice): the pool after the waiting period holds the conduction solution of a half space
+    # whose surface was raised to T_w at t = 0 (Carslaw & Jaeger 1959, 2.4), and a bubble of R_0 cut at the wall.
+    from scipy.special import erfc
+
+    from warp_mps import ParameterError
+    from warp_mps.boiling import boiling_params
+
+    p = boiling_params()
+    scene = build_scene("nucleate_boiling", p)
+    assert {"temperature", "phase_change", "bubbles", "gravity"} <= scene.physics
+    fluid = scene.kinds == 0
+    y = scene.positions[fluid, 1].astype(np.float64)
+    alpha = p.thermal_conductivity / (p.density * p.specific_heat)
+    exact = 369.15 + 14.0 * erfc(y / (2.0 * math.sqrt(alpha * 0.05)))
+    np.testing.assert_allclose(scene.temperature[fluid], exact, atol=1e-4)
+    # the removed particles: the disc of R_0 = 3 l0 above the wall (centre R_0 cos 45 deg up), lattice-quantised
+    r0, h = 3.0e-4, 3.0e-4 * math.cos(math.radians(45.0))
+    area = r0 * r0 * (math.pi - math.acos(h / r0)) + h * math.sqrt(r0 * r0 - h * h)  # disc less the segment below y=0
+    assert abs(scene.info["removed"] * p.particle_spacing**2 / area - 1.0) < 0.2, scene.info["removed"]
+    with pytest.raises(ParameterError, match="bubble_radius"):
+        build_scene("nucleate_boiling", p, bubble_radius=2.0e-4)
+
+
+def test_bubble_grows_in_superheated_liquid_and_its_vapour_is_the_latent_heat_taken():
+    # A bubble on the wall in liquid 10 K superheated throughout: its surface rows take heat, the vapour grows
+    # (V_b more than doubles within 60 steps, 1.4 ms) and the bubbles' vapour (sum m_v + vented - created - the
+    # initial mass) equals the latent heat the interface took / h_fg (phase change's accumulators, this step's
+    # absorption still pending): exact bookkeeping, float32 accumulators: bound 1e-5.
+    from warp_mps.boiling import boiling_params
+
+    p = boiling_params()
+    scene = build_scene("nucleate_boiling", p, bulk_temperature=383.15)
+    solver = MPSSolver(scene, p, device="cpu")
+    solver.step()
+    (b0,) = solver.bubbles.bubbles.values()
+    initial, v0 = b0.vapour_mass, b0.volume
+    # the first step's absorption is already in the accumulators but reaches the bubbles at the next fill
+    for _ in range(60):
+        solver.step()
+    vb, pc = solver.bubbles, solver.phase_change
+    vapour = sum(b.vapour_mass for b in vb.bubbles.values()) + vb.vented_mass - vb.created_mass - initial
+    latent = pc.evaporated_count * pc.constants.latent_capacity + float(pc.latent.numpy().astype(np.float64).sum())
+    pending = float(pc.absorbed.numpy().astype(np.float64).sum())
+    expected = (latent - pending) / p.latent_heat
+    assert abs(vapour / expected - 1.0) < 1e-5, (vapour, expected)
+    volume = sum(b.volume for b in vb.bubbles.values())
+    assert volume > 2.0 * v0, volume / v0

@@ -196,10 +196,13 @@ class VapourBubbles:
                 b.vapour_mass, b.initial_pressure = b.initial_pressure * b.volume / self.gas, None
                 if not self._starting:
                     self.created_mass += b.vapour_mass
-            b.gas_pressure = b.vapour_mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
-            v_eq = b.vapour_mass * self.gas / ph
+            mass = max(b.vapour_mass, 0.0)  # < 0: the interface rows condensed more than the vapour held
+            b.gas_pressure = mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
+            v_eq = mass * self.gas / ph
             b.equilibrium_volume = v_eq
-            b.pressure = ph + p.bubble_stiffness * (v_eq - b.volume) / v_eq if v_eq > 0 else ph
+            # relative excess volume clamped at -1 (V_eq -> 0: a bubble that condensed is pulled shut at p_h - K)
+            excess = max((v_eq - b.volume) / v_eq, -1.0) if v_eq > 0 else -1.0
+            b.pressure = ph + p.bubble_stiffness * excess
         self.bubbles = {b.ident: b for b in new.values()}
         self._write_surface_pressure(x, kinds, labels, lo, new)
         if self.record:
@@ -314,6 +317,8 @@ class VapourBubbles:
                 b.surface_count = len(rows)
                 self._values[rows] = b.pressure - p.ambient_pressure
                 self._surface_ident[rows] = b.ident
+        if s.phase_change is not None:
+            s.phase_change.interface.assign((self._surface_ident >= 0).astype(np.uint8))
         sp = s.surface_pressure
         current = sp.numpy().copy()
         sp.assign(current + self._values)

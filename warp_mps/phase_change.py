@@ -48,6 +48,9 @@ class PhaseChange:
     """
 
     mirrors: tuple[np.ndarray, np.ndarray] | None = None
+    open_surface: bool = True
+    """True: the open free surface is an interface too (vapour above it, as in the Stefan column); False: only the
+    surfaces of bubbles (warp_mps.bubbles), e.g. a pool under air."""
 
 
 class PhaseChangeStage:
@@ -78,7 +81,13 @@ class PhaseChangeStage:
         c.latent_capacity = params.density * params.latent_heat * volume
         c.park_origin = wp.vec3(*(np.array([scene.domain_upper[0] + 10.0 * pitch, 0.0, 0.0]) - shift))
         c.park_pitch = pitch
+        spec = scene.phase_change
+        c.masked = int(spec is not None and not spec.open_surface)
+        if c.masked and "bubbles" not in scene.physics:
+            raise ParameterError("PhaseChange(open_surface=False) needs physics 'bubbles' (their surfaces)")
         self.constants = c
+        self.interface = wp.zeros(n, dtype=wp.uint8, device=device)
+        """1 where a free-surface row borders a bubble (written by warp_mps.bubbles each step, read with masked)."""
         self.latent = wp.zeros(n, dtype=float, device=device)
         self.absorbed = wp.zeros(n, dtype=float, device=device)
         self.evaporated = wp.zeros(n, dtype=wp.int32, device=device)
@@ -89,7 +98,6 @@ class PhaseChangeStage:
         self.evaporated_count = 0
         """Particles evaporated so far (host count, updated by apply)."""
         self._mirrors = None
-        spec = scene.phase_change
         if spec is not None and spec.mirrors is not None:
             ghosts, sources = (np.asarray(a, np.int32) for a in spec.mirrors)
             self._mirrors = (wp.array(ghosts, device=device), wp.array(sources, device=device))
@@ -100,7 +108,7 @@ class PhaseChangeStage:
         wp.launch(
             K.absorb_interface_heat,
             dim=solver.particle_count,
-            inputs=[self.constants, solver.free_surface],
+            inputs=[self.constants, solver.free_surface, self.interface],
             outputs=[
                 solver.kinds,
                 th.temperature,

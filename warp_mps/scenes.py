@@ -363,6 +363,7 @@ def wave_breaking(params: MPSParams, options: WaveBreakingOptions) -> Scene:
     )
 
 
+from .boiling import NucleateBoilingOptions, nucleate_boiling  # noqa: E402  (issue 9; imports scenes lazily)
 from .inflow import ChannelOptions, channel  # noqa: E402  (issue 7: inflow/outflow; imports scenes lazily)
 
 SCENES = {
@@ -370,6 +371,7 @@ SCENES = {
     "still_water": (still_water, StillWaterOptions),
     "wave_breaking": (wave_breaking, WaveBreakingOptions),
     "channel": (channel, ChannelOptions),
+    "nucleate_boiling": (nucleate_boiling, NucleateBoilingOptions),
 }
 
 
