@@ -108,8 +108,7 @@ def test_bubble_at_depth_holds_its_hydrostatic_pressure(settled_tank):
 def test_vapour_mass_is_conserved_as_bubbles_rise_split_and_vent(settled_tank):
     # Two bubbles (R = 7 mm) 15 mm under the surface rise, split (particle noise) and open into the atmosphere
     # (measured: half the vapour vented by 53 ms, 92 % by 67 ms). The vapour is carried by overlap, so sum m_v +
-    # vented = the initial mass + what new voids (cavities, at p_0) were given, at every step (no phase change
-    # here); round-off bound 1e-9. Nothing crashes.
+    # vented = the initial mass at every step (no phase change here); round-off bound 1e-9. Nothing crashes.
     p, scene = settled_tank
     two = with_bubbles(scene, p, [((0.031, 0.085), 0.007), ((0.049, 0.085), 0.007)], surface_level=0.1)
     solver = MPSSolver(two, p, device="cpu")
@@ -118,7 +117,7 @@ def test_vapour_mass_is_conserved_as_bubbles_rise_split_and_vent(settled_tank):
     while solver.time < 0.07 - 1e-12:
         solver.step()
         vb = solver.bubbles
-        mass = sum(b.vapour_mass for b in vb.bubbles.values()) + vb.vented_mass - vb.created_mass
+        mass = sum(b.vapour_mass for b in vb.bubbles.values()) + vb.vented_mass
         assert abs(mass / total - 1.0) < 1e-9, (solver.time, mass, total)
     assert solver.bubbles.vented_mass > 0.5 * total, solver.bubbles.vented_mass / total
 
@@ -224,8 +223,8 @@ def test_nucleate_boiling_scene():
 
 def test_bubble_grows_in_superheated_liquid_and_its_vapour_is_the_latent_heat_taken():
     # A bubble on the wall in liquid 10 K superheated throughout: its surface rows take heat, the vapour grows
-    # (V_b more than doubles within 60 steps, 1.4 ms) and the bubbles' vapour (sum m_v + vented - created - the
-    # initial mass) equals the latent heat the interface took / h_fg (phase change's accumulators, this step's
+    # (V_b more than doubles within 60 steps, 1.4 ms) and the bubbles' vapour (sum m_v + vented - the initial
+    # mass) equals the latent heat the interface took / h_fg (phase change's accumulators, this step's
     # absorption still pending): exact bookkeeping, float32 accumulators: bound 1e-5.
     from warp_mps.boiling import boiling_params
 
@@ -239,7 +238,7 @@ def test_bubble_grows_in_superheated_liquid_and_its_vapour_is_the_latent_heat_ta
     for _ in range(60):
         solver.step()
     vb, pc = solver.bubbles, solver.phase_change
-    vapour = sum(b.vapour_mass for b in vb.bubbles.values()) + vb.vented_mass - vb.created_mass - initial
+    vapour = sum(b.vapour_mass for b in vb.bubbles.values()) + vb.vented_mass - initial
     latent = pc.evaporated_count * pc.constants.latent_capacity + float(pc.latent.numpy().astype(np.float64).sum())
     pending = float(pc.absorbed.numpy().astype(np.float64).sum())
     expected = (latent - pending) / p.latent_heat

@@ -146,7 +146,6 @@ class VapourBubbles:
         bubbles: the current bubbles (Bubble), by stable ident.
         vented_mass: vapour [kg] that left with the atmosphere (bubbles opening into it, evaporation at the open
             surface), or condensed as a bubble filled.
-        created_mass: vapour [kg] given to voids that appeared without overlapping a bubble (at p_0: a cavity).
         history: per step (time [s], [(ident, V_b, p_b, centroid, m_v, m_v R_v T_sat / V_b)]) when record=True.
     """
 
@@ -166,7 +165,6 @@ class VapourBubbles:
         self._next_ident = 0
         self._first = True
         self.vented_mass = 0.0
-        self.created_mass = 0.0
         self.record = record
         self.history: list = []
         self._surface_ident = np.full(solver.particle_count, -1, np.int64)  # bubble each surface row bordered
@@ -183,7 +181,6 @@ class VapourBubbles:
         voids = find_voids(x[active], p)
         lo, labels, candidates, atmosphere = voids.origin, voids.labels, voids.bubbles, voids.atmosphere
         self._add_evaporated_mass()
-        self._starting = self._first
         new = self._carry(labels, lo, candidates, atmosphere)
         for k, b in new.items():
             b.volume, b.cells = voids.volumes[k], voids.cells[k]
@@ -194,8 +191,6 @@ class VapourBubbles:
             ph = self.hydrostatic_pressure(b.centroid[1])
             if b.initial_pressure is not None:
                 b.vapour_mass, b.initial_pressure = b.initial_pressure * b.volume / self.gas, None
-                if not self._starting:
-                    self.created_mass += b.vapour_mass
             mass = max(b.vapour_mass, 0.0)  # < 0: the interface rows condensed more than the vapour held
             b.gas_pressure = mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
             v_eq = mass * self.gas / ph
@@ -218,7 +213,6 @@ class VapourBubbles:
 
     def _carry(self, labels, lo, candidates, atmosphere) -> dict[int, Bubble]:
         """New bubbles (by label) with the vapour mass of the old ones that overlap them."""
-        p = self.params
         new: dict[int, Bubble] = {}
         if self._first:
             self._first = False
@@ -253,9 +247,9 @@ class VapourBubbles:
                 ident = best[k][1] if best[k][1] not in taken else self._new_ident()
                 taken.add(ident)
                 new[k] = Bubble(ident, shares[k])
-        for k in candidates:
-            if k not in new:  # a void that was not there: ambient pressure (it closes again unless fed)
-                new[k] = Bubble(self._new_ident(), 0.0, initial_pressure=p.ambient_pressure)
+        # A void that overlaps no bubble (a cavity of particle disorder, or a gap opening in the liquid) is not one:
+        # its rows keep P = 0 as at any free surface, and it closes as in the default scheme. Holding it at the
+        # hydrostatic pressure would keep such gaps open all through the liquid.
         return new
 
     def hydrostatic_pressure(self, y: float) -> float:
