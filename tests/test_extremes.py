@@ -211,6 +211,15 @@ BAD_PARAMS = {
     "higher_order_laplacian": (1, "higher_order_laplacian = 1: allowed values are True, False"),
     "cmps_gradient": ("yes", "cmps_gradient = 'yes': allowed values are True, False"),
     "particle_shifting": (11.0, "particle_shifting = 11.0: allowed range is [0, 10]"),
+    # issue 9 (engineer B): vapour bubbles and phase change
+    "saturation_temperature": (0.0, "saturation_temperature = 0.0: allowed range is (0, 10000]"),
+    "latent_heat": (-1.0, "latent_heat = -1.0: allowed range is (0, 1e+08]"),
+    "vapour_gas_constant": (float("nan"), "vapour_gas_constant = nan: must be a finite number"),
+    "ambient_pressure": (0.0, "ambient_pressure = 0.0: allowed range is (0, 1e+09]"),
+    "bubble_cell_ratio": (2.0, "bubble_cell_ratio = 2.0: allowed range is [0.1, 1]"),
+    "bubble_cover_radius": (0.5, "bubble_cover_radius = 0.5: allowed range is [0.71, 1.5]"),
+    "bubble_minimum_area": (-1.0, "bubble_minimum_area = -1.0: allowed range is [0, 1e+06]"),
+    "bubble_stiffness": (0.0, "bubble_stiffness = 0.0: allowed range is (0, 1e+09]"),
 }
 
 
