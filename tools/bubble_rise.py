@@ -2,9 +2,11 @@
 U = 0.5 sqrt(g R_nose) (Collins 1965; Davies & Taylor 1950), R_nose the radius of curvature of the bubble's nose
 measured from the run (a parabola fitted to the void's top edge).
 
-Water 958 kg/m^3, nu 2.94e-7 m^2/s (mu 2.82e-4 Pa s), no surface tension (Eo = rho g D^2 / sigma = 41 at D = 16 mm:
-negligible); bubble radius R = 8 mm, l0 = 1 mm, tank 80 x 100 mm, bubble centre 25 mm above the bed; the still
-water is settled for 0.2 s before the bubble is cut in. Prints the rise history and the comparison; writes
+Water 958 kg/m^3, nu 2.94e-7 m^2/s (mu 2.82e-4 Pa s), no surface tension (Eo = rho g D^2 / sigma = 64 at D = 20 mm:
+negligible); bubble radius R = 10 mm, l0 = 2 mm, tank 80 x 150 mm, bubble centre 30 mm above the bed; the still
+water is settled for 0.2 s before the bubble is cut in. Also prints the start of the rise against the acceleration
+g of a massless circular cylinder (added mass = displaced mass, Lamb 1932, sections 68 and 92) and the time the
+bubble stays in one piece. Prints the rise history and the comparison; writes
 docs/boiling/bubble_rise.png and bubble_rise_frames.png.
 
     PYTHONPATH=$PWD python tools/bubble_rise.py [--spacing 0.001] [--end-time 0.25]
@@ -25,12 +27,13 @@ from warp_mps.bubbles import rise_run  # noqa: E402
 wp.config.log_level = wp.LOG_WARNING
 
 parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-parser.add_argument("--spacing", type=float, default=0.001)
-parser.add_argument("--radius", type=float, default=0.008)
-parser.add_argument("--end-time", type=float, default=0.3)
+parser.add_argument("--spacing", type=float, default=0.002)
+parser.add_argument("--radius", type=float, default=0.01)
+parser.add_argument("--end-time", type=float, default=0.15)
 parser.add_argument("--width", type=float, default=0.08)
-parser.add_argument("--depth", type=float, default=0.1)
-parser.add_argument("--height", type=float, default=0.025)
+parser.add_argument("--depth", type=float, default=0.15)
+parser.add_argument("--height", type=float, default=0.03)
+parser.add_argument("--time-step-max", type=float, default=8e-4)
 parser.add_argument("--out", default="docs/boiling")
 args = parser.parse_args()
 
@@ -42,6 +45,7 @@ run = rise_run(
     width=args.width,
     depth=args.depth,
     height=args.height,
+    time_step_max=args.time_step_max,
     frames=6,
 )
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
@@ -54,10 +58,14 @@ for i in range(0, len(t), max(1, len(t) // 25)):
         f"{run['volume'][i] / run['volume'][0]:8.3f}   {run['count'][i]}"
     )
 w = run["window"]
+split = t[np.argmax(run["count"] > 1)] if (run["count"] > 1).any() else t[-1]
+early = (t >= 0.01) & (t <= min(0.04, split))
+accel = 2.0 * np.polyfit(t[early], y[early], 2)[0] if early.sum() > 5 else float("nan")
+print(f"one piece until t = {split:.3f} s; start of the rise (10-40 ms): a / g = {accel / 9.81:.3f}")
+intact = t < split
 print(
-    f"window {t[w][0]:.3f}-{t[w][-1]:.3f} s: mean U = {run['rise_velocity']:.4f} m/s, mean R_nose = "
-    f"{run['mean_nose_radius'] * 1e3:.2f} mm, 0.5 sqrt(g R_nose) = {run['reference']:.4f} m/s, "
-    f"ratio {run['rise_velocity'] / run['reference']:.3f}; 0.5 sqrt(g R_0) = {0.5 * np.sqrt(9.81 * args.radius):.4f}"
+    f"mean U over 30 ms - split: {np.mean(u[intact & (t > 0.03)]):.4f} m/s; 0.5 sqrt(g R_0) = "
+    f"{0.5 * np.sqrt(9.81 * args.radius):.4f} m/s (terminal: not reached before the split)"
 )
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
 a1.plot(t, u, label="MPS: d y_c / dt")

@@ -63,7 +63,7 @@ class Scene:
     """Options of the phase-change stage (warp_mps.phase_change.PhaseChange) for physics 'phase_change'; None:
     the defaults."""
     bubbles: Any = None
-    """Initial vapour bubbles (warp_mps.bubbles.BubbleSpec list) for physics 'bubbles'; None: found as they come."""
+    """Initial vapour bubbles (warp_mps.bubbles.BubbleSpec list) for physics 'bubbles'; None: none at the start."""
 
     @property
     def particle_count(self) -> int:
