@@ -68,12 +68,21 @@ print(
     f"{0.5 * np.sqrt(9.81 * args.radius):.4f} m/s (terminal: not reached before the split)"
 )
 fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-a1.plot(t, u, label="MPS: d y_c / dt")
-a1.plot(t, 0.5 * np.sqrt(9.81 * rn), "--", label=r"$0.5\sqrt{g R_{nose}}$ (Collins 1965)")
-a1.axvspan(t[w][0], t[w][-1], color="0.9")
+# velocity from the centroid smoothed over 5 ms (a moving quadratic fit), only while the bubble is in one piece
+half = max(2, int(round(0.0025 / np.median(np.diff(t)))))
+smooth = np.full(len(t), np.nan)
+for i in range(half, len(t) - half):
+    if intact[i + half]:
+        s = slice(i - half, i + half + 1)
+        smooth[i] = np.polyval(np.polyder(np.polyfit(t[s], y[s], 2)), t[i])
+a1.plot(t, smooth, label="MPS: d y_c / dt (5 ms fit), one piece")
+a1.plot(t, 9.81 * (t - 0.004), ":", color="0.4", label="g (t - 4 ms): massless cylinder")
+a1.axhline(0.5 * np.sqrt(9.81 * args.radius), ls="--", color="C1", label=r"$0.5\sqrt{g R_0}$ (Collins 1965)")
+a1.axvline(split, color="0.6", lw=0.8)
+a1.set_ylim(-0.05, 0.6)
 a1.set_xlabel("t [s]")
 a1.set_ylabel("rise velocity [m/s]")
-a1.legend()
+a1.legend(fontsize=7)
 a2.plot(t, y * 1e3)
 a2.set_xlabel("t [s]")
 a2.set_ylabel("centroid height [mm]")
