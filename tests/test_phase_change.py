@@ -113,3 +113,27 @@ def test_phase_change_needs_temperature():
     bad = dataclasses.replace(scene, physics=frozenset({"phase_change"}))
     with pytest.raises(ParameterError, match="temperature"):
         MPSSolver(bad, p, device="cpu")
+
+
+def test_evaporated_particles_leave_the_frames_with_ids_stable(tmp_path):
+    # An evaporated particle is parked (kind 3): snapshots and H5Part frames hold the others only, with their ids
+    # (DESIGN.md output contract; the frame length varies as for the inflow's slots).
+    from warp_mps.h5part import H5PartWriter, read_frame
+
+    p = stefan_params()
+    scene = stefan_column(p, StefanOptions(height=20 * p.particle_spacing, superheat=400.0))
+    solver = MPSSolver(scene, p, device="cpu")
+    first = solver.snapshot()
+    solver.advance_to(1.0)
+    snap = solver.snapshot()
+    gone = solver.phase_change.evaporated_count
+    assert gone >= 4 * scene.info["columns"]  # several rows (measured front ~7 l0 at 1 s)
+    assert len(snap["ids"]) == len(first["ids"]) - gone and 3 not in snap["kinds"]
+    assert set(snap["ids"]) < set(first["ids"])
+    left = set(first["ids"][first["kinds"] == 0]) - set(snap["ids"])
+    top = first["positions"][np.isin(first["ids"], list(left)), 1]
+    assert top.min() > first["positions"][first["kinds"] == 0, 1].max() - gone / scene.info["columns"] * 1.01e-4
+    with H5PartWriter(tmp_path / "f.h5", scene=scene, params=p, device="cpu") as w:
+        w.write_frame(snap, time=solver.time, step=solver.step_index)
+    frame = read_frame(tmp_path / "f.h5", 0)
+    assert len(frame["id"]) == len(snap["ids"]) and np.isfinite(frame["temperature"]).all()
