@@ -4,6 +4,7 @@ Every module disables adjoint generation: nothing here is differentiated, and co
 about twice as fast without it.
 """
 
+from .bubbles import apply_pressure_gradient_gas  # issue 9
 from .collision import apply_collisions
 from .constants import DUMMY, FLUID, WALL, MPSConstants
 from .correction import apply_pressure_gradient
@@ -32,6 +33,7 @@ from .pcg import (
     update_running,
     update_solution,
 )
+from .phase_change import PhaseChangeConstants, absorb_interface_heat, mirror_ghost_temperature  # issue 9
 from .pressure import (
     apply_surface_pressure,
     assemble_pressure_system,
@@ -51,7 +53,6 @@ from .pressure_options import (
 from .surface_tension import (
     SurfaceTensionConstants,
     add_laplace_pressure,
-    apply_pressure_gradient_interface,
     compute_interface_normal,
     compute_turning_curvature,
     flag_outermost,
@@ -70,6 +71,10 @@ from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
 __all__ = [
+    "PhaseChangeConstants",  # issue 9 (engineer B)
+    "apply_pressure_gradient_gas",
+    "absorb_interface_heat",
+    "mirror_ghost_temperature",
     "compute_number_density_row_major",
     "multiply_pressure_matrix_row_major",
     "transpose_rows",
@@ -134,7 +139,6 @@ __all__ = [
     # issue 9 (engineer A): surface tension
     "SurfaceTensionConstants",
     "add_laplace_pressure",
-    "apply_pressure_gradient_interface",
     "compute_interface_normal",
     "compute_turning_curvature",
     "flag_outermost",

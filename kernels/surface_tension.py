@@ -26,8 +26,7 @@ Every kernel gathers (writes its own particle only).
 
 import warp as wp
 
-from .constants import DUMMY, FLUID, WALL, MPSConstants
-from .weight import gradient_pair, weight
+from .constants import DUMMY, FLUID, WALL
 
 wp.set_module_options({"enable_backward": False})
 
@@ -319,55 +318,3 @@ def add_laplace_pressure(
     total, weights = smoothed_curvature(c, i, positions, curvature, fitted, contact, neighbors, neighbor_counts)
     if weights > 0.0:
         surface_pressure[i] = surface_pressure[i] + c.sigma * total / weights
-
-
-@wp.kernel
-def apply_pressure_gradient_interface(
-    c: MPSConstants,
-    positions_star: wp.array[wp.vec3],
-    velocities_star: wp.array[wp.vec3],
-    pressure: wp.array[float],
-    kinds: wp.array[wp.int8],
-    free_surface: wp.array[wp.uint8],
-    neighbors: wp.array2d[wp.int32],
-    neighbor_counts: wp.array[wp.int32],
-    time_step: wp.array[float],
-    positions: wp.array[wp.vec3],
-    velocities: wp.array[wp.vec3],
-):
-    """kernels.correction.apply_pressure_gradient (eq. 6) with the minimum-pressure P_i replaced by P_i itself at
-    free-surface particles, when the surface carries sigma kappa.
-
-    Eq. 6's differences P_j - P_i give no force for a uniform pressure, whatever its level; the neighbourhood
-    minimum (the textbook stabiliser, kept in the interior) would make a surface particle blind to its own
-    Dirichlet value: a bump (high sigma kappa) would not be pulled back, only its neighbours pushed off, and the
-    surface roughens (measured: the drop breaks up within 6 ms). A surface particle therefore keeps P_i.
-    """
-    i = wp.tid()
-    xi = positions_star[i]
-    vi = velocities_star[i]
-    if kinds[i] != FLUID:
-        positions[i] = xi
-        velocities[i] = vi
-        return
-    count = neighbor_counts[i]
-    re = c.radius_gradient
-    p_i = pressure[i]
-    if c.minimum_pressure_gradient != 0 and free_surface[i] == wp.uint8(0):
-        for k in range(count):
-            j = neighbors[k, i]
-            if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
-                p_i = wp.min(p_i, pressure[j])
-    grad = wp.vec3(0.0)
-    for k in range(count):
-        j = neighbors[k, i]
-        if kinds[j] != DUMMY:
-            r_ij = positions_star[j] - xi
-            w = weight(wp.length(r_ij), re)
-            if w > 0.0:
-                grad += gradient_pair(p_i, pressure[j], r_ij, w)
-    grad = grad * (float(c.dim) / c.n0_gradient)
-    dt = time_step[0]
-    du = grad * (-dt / c.density)
-    velocities[i] = vi + du
-    positions[i] = xi + du * dt

@@ -191,6 +191,16 @@ class MPSSolver:
             from .surface_tension import SurfaceTensionStage
 
             self.surface_tension = SurfaceTensionStage(self)
+        self.phase_change = None  # issue 9: evaporation at the free surface (warp_mps.phase_change)
+        if "phase_change" in scene.physics:
+            from .phase_change import PhaseChangeStage
+
+            self.phase_change = PhaseChangeStage(scene, params, thermal=self.thermal, shift=self.origin, device=d)
+        self.bubbles = None  # issue 9: vapour bubbles, their pressure on the free-surface rows (warp_mps.bubbles)
+        if "bubbles" in scene.physics:
+            from .bubbles import VapourBubbles
+
+            self.bubbles = VapourBubbles(self, scene.bubbles)
         self._lower = wp.vec3(*self._to_local(scene.domain_lower))
         self._upper = wp.vec3(*self._to_local(scene.domain_upper))
         log.info(
@@ -378,6 +388,8 @@ class MPSSolver:
         if self.mafl is not None:
             self._relocate_and_convect()  # MPS-MAFL: relocation, MAFL convection of u (and T) (paper section 3)
             self._reduce_health()  # on the relocated state
+        if self.phase_change is not None:
+            self.phase_change.apply(self)  # interface at T_sat, latent heat, evaporation (issue 9)
         self.time += dt
         self.step_index += 1
         max_speed = self._check_health(converged)
@@ -685,8 +697,26 @@ class MPSSolver:
         if self.params.cmps_gradient:
             self._correct_cmps()
             return
-        if self.surface_tension is not None:
-            self.surface_tension.correct()  # eq. 6, P_i itself at the surface (kernels.surface_tension)
+        if self.bubbles is not None or self.surface_tension is not None:
+            # eq. 6 with P_i kept at surface particles: a gas pressure (bubbles) or sigma kappa (surface tension)
+            # on the Dirichlet rows (issue 9, kernels.bubbles)
+            wp.launch(
+                K.apply_pressure_gradient_gas,
+                dim=self.particle_count,
+                inputs=[
+                    self.constants,
+                    self.positions_star,
+                    self.velocities_star,
+                    self.pressure,
+                    self.kinds,
+                    self.free_surface,
+                    self.neighbors,
+                    self.neighbor_counts,
+                    self._time_step,
+                ],
+                outputs=[self.positions, self.velocities],
+                device=self.device,
+            )
             return
         wp.launch(
             K.apply_pressure_gradient,
@@ -887,10 +917,12 @@ class MPSSolver:
         }
         if self.thermal is not None:
             snap["temperature"] = self.thermal.numpy()  # [K]; the H5Part frames carry it (DESIGN.md)
-        if self._inflow is not None:  # the active particles only, their current kinds and stable ids
+        if self._inflow is not None or self.phase_change is not None:
+            # the active particles only (inflow slots, evaporated particles), their current kinds and stable ids
             kinds = self.kinds.numpy().copy()
             active = kinds != 3
+            ids = self.ids if self._inflow is None else self._inflow.ids.numpy().astype(np.int64)
             snap = {k: v[active] if isinstance(v, np.ndarray) and len(v) == len(kinds) else v for k, v in snap.items()}
             snap["kinds"] = kinds[active]
-            snap["ids"] = self._inflow.ids.numpy()[active].astype(np.int64)
+            snap["ids"] = ids[active]
         return snap

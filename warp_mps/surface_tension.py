@@ -108,27 +108,6 @@ class SurfaceTensionStage:
             device=s.device,
         )
 
-    def correct(self) -> None:
-        """The correction stage (eq. 6) with P_i kept at surface particles (kernels.surface_tension)."""
-        s = self.solver
-        wp.launch(
-            KS.apply_pressure_gradient_interface,
-            dim=s.particle_count,
-            inputs=[
-                s.constants,
-                s.positions_star,
-                s.velocities_star,
-                s.pressure,
-                s.kinds,
-                s.free_surface,
-                s.neighbors,
-                s.neighbor_counts,
-                s._time_step,
-            ],
-            outputs=[s.positions, s.velocities],
-            device=s.device,
-        )
-
 
 def launch_interface_detection(c, positions, kinds, free_surface, neighbors, counts, guess_normals, outermost, device):
     """Colour normals and outermost flags, and the outermost fluid particles made free-surface (Dirichlet) rows
