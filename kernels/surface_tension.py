@@ -139,10 +139,10 @@ def flag_outermost(
 
 @wp.kernel
 def flag_interface_rows(kinds: wp.array[wp.int8], outermost: wp.array[wp.uint8], free_surface: wp.array[wp.uint8]):
-    """free_surface = 1 also at outermost fluid particles: a stretch of surface compressed to n* >= beta n0 (eq. 11
-    misses it) is still the interface, and as an unknown of eq. 10 with no gas side its particles are pushed out by
-    the interior's pressure noise through eq. 6 (measured: at water's viscosity such particles left the drop at
-    the lattice's 45 deg diagonals, 7 ms into the Laplace test)."""
+    """free_surface = 1 also at outermost fluid particles (MPSParams.outermost_surface_rows): a stretch of surface
+    compressed to n* >= beta n0 (eq. 11 misses it) is still the interface, and as an unknown of eq. 10 with no gas
+    side its particles are pushed out by the interior's pressure noise through eq. 6 (measured: at water's
+    viscosity such particles left the drop at the lattice's 45 deg diagonals, 7 ms into the Laplace test)."""
     i = wp.tid()
     if kinds[i] == FLUID and outermost[i] != wp.uint8(0):
         free_surface[i] = wp.uint8(1)

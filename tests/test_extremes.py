@@ -217,6 +217,7 @@ BAD_PARAMS = {
     "curvature_fit_radius": (1.0, "curvature_fit_radius = 1.0: allowed range is [2, 10]"),
     "curvature_smoothing_radius": (-1.0, "curvature_smoothing_radius = -1.0: allowed range is [0, 10]"),
     "contact_line_band": (0.1, "contact_line_band = 0.1: allowed range is [0.5, 10]"),
+    "outermost_surface_rows": (1, "outermost_surface_rows = 1: allowed values are True, False"),
     # issue 9 (engineer B): vapour bubbles and phase change
     "saturation_temperature": (0.0, "saturation_temperature = 0.0: allowed range is (0, 10000]"),
     "latent_heat": (-1.0, "latent_heat = -1.0: allowed range is (0, 1e+08]"),

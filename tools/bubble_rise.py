@@ -35,6 +35,8 @@ parser.add_argument("--depth", type=float, default=0.15)
 parser.add_argument("--height", type=float, default=0.03)
 parser.add_argument("--time-step-max", type=float, default=8e-4)
 parser.add_argument("--out", default="docs/boiling")
+parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] on the rise (0 = off)")
+parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
 args = parser.parse_args()
 
 t0 = time.time()
@@ -47,6 +49,8 @@ run = rise_run(
     height=args.height,
     time_step_max=args.time_step_max,
     frames=6,
+    surface_tension=args.surface_tension,
+    outermost_surface_rows=args.outermost_rows,
 )
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
 t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]

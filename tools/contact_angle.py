@@ -92,6 +92,7 @@ def run(args) -> dict:
         contact_angle=args.angle,
         clamp_negative_pressure=False,  # a concave surface holds a negative gauge pressure sigma kappa
         contact_line_band=args.band,
+        outermost_surface_rows=args.outermost_rows,
     )
     scene = sessile_drop(p, args.radius)
     solver = MPSSolver(scene, p, device=args.device)
@@ -175,6 +176,7 @@ def main() -> None:
     parser.add_argument("--end-time", type=float, default=0.04, help="[s]")
     parser.add_argument("--frame-dt", type=float, default=1.0e-3, help="[s]")
     parser.add_argument("--settle", type=float, default=0.02, help="start of the averaging window [s]")
+    parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
     parser.add_argument("--plot", default="docs/boiling/contact_angle.png", help="PNG path, or None")
     args = parser.parse_known_args()[0]
     wp.config.log_level = wp.LOG_WARNING

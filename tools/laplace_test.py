@@ -31,6 +31,7 @@ def run(args) -> dict:
         pressure_source=args.pressure_source,
         fixed_time_step=args.dt,
         particle_shifting=args.shifting,
+        outermost_surface_rows=args.outermost_rows,
     )
     scene = static_drop(p, radius)
     solver = MPSSolver(scene, p, device=args.device)
@@ -125,6 +126,7 @@ def main() -> None:
     parser.add_argument("--end-time", type=float, default=0.02, help="[s]")
     parser.add_argument("--frame-dt", type=float, default=0.5e-3, help="[s]")
     parser.add_argument("--settle", type=float, default=5.0e-3, help="start of the averaging window [s]")
+    parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
     parser.add_argument("--plot", default="docs/boiling/laplace_drop.png", help="PNG path, or None")
     args = parser.parse_known_args()[0]
     wp.config.log_level = wp.LOG_WARNING

@@ -183,6 +183,9 @@ class MPSParams:
     """Radius / l0 of the average of the curvature over the surface neighbours (0 = none)."""
     contact_line_band: float = 2.0
     """Height / l0 above the wall surface within which a surface particle takes the contact-angle normal."""
+    outermost_surface_rows: bool = False
+    """Make the outermost fluid particles (the cone test of kernels.surface_tension) free-surface rows of eq. 10
+    too, besides eq. 11's: helps a drop at low viscosity, harms a rising vapour bubble (docs/boiling.md); off."""
     # -- issue 9 (engineer B): vapour bubbles and phase change (docs/boiling.md; warp_mps.phase_change,
     # warp_mps.bubbles); read only by scenes that declare 'phase_change' or 'bubbles' ------------------------
     saturation_temperature: float = 373.15
@@ -255,6 +258,10 @@ class MPSParams:
         _check_range("curvature_fit_radius", self.curvature_fit_radius, 2.0, 10.0)
         _check_range("curvature_smoothing_radius", self.curvature_smoothing_radius, 0.0, 10.0)
         _check_range("contact_line_band", self.contact_line_band, 0.5, 10.0)
+        if not isinstance(self.outermost_surface_rows, bool):
+            raise ParameterError(
+                f"outermost_surface_rows = {self.outermost_surface_rows!r}: allowed values are True, False"
+            )
         if self.surface_tension > 0.0:
             if self.dim != 2:
                 raise ParameterError(f"surface_tension = {self.surface_tension!r}: 2D only (the curvature), dim = 3")

@@ -58,8 +58,8 @@ class SurfaceTensionStage:
         self.surface_pressure = solver.add_surface_pressure_source(self.fill, graph_safe=True)
 
     def detect_interface(self) -> None:
-        """Normals, outermost particles, and those made free-surface rows too; called by the solver right after
-        eq. 11's detection, so every surface-pressure source sees the same rows."""
+        """Normals, outermost particles (and, with params.outermost_surface_rows, those made free-surface rows too);
+        called by the solver right after eq. 11's detection, so every surface-pressure source sees the same rows."""
         s = self.solver
         launch_interface_detection(
             self.constants,
@@ -71,6 +71,7 @@ class SurfaceTensionStage:
             self.guess_normals,
             self.outermost,
             device=s.device,
+            outermost_rows=s.params.outermost_surface_rows,
         )
 
     def fill(self) -> None:
@@ -109,10 +110,12 @@ class SurfaceTensionStage:
         )
 
 
-def launch_interface_detection(c, positions, kinds, free_surface, neighbors, counts, guess_normals, outermost, device):
-    """Colour normals and outermost flags, and the outermost fluid particles made free-surface (Dirichlet) rows
-    (kernels.surface_tension.flag_interface_rows): run after eq. 11's detection, before any surface-pressure
-    source fills its rows."""
+def launch_interface_detection(
+    c, positions, kinds, free_surface, neighbors, counts, guess_normals, outermost, device, *, outermost_rows=False
+):
+    """Colour normals and outermost flags, and with outermost_rows the outermost fluid particles made free-surface
+    (Dirichlet) rows (kernels.surface_tension.flag_interface_rows): run after eq. 11's detection, before any
+    surface-pressure source fills its rows."""
     n = len(kinds)
     wp.launch(
         KS.compute_interface_normal,
@@ -128,7 +131,8 @@ def launch_interface_detection(c, positions, kinds, free_surface, neighbors, cou
         outputs=[outermost],
         device=device,
     )
-    wp.launch(KS.flag_interface_rows, dim=n, inputs=[kinds, outermost], outputs=[free_surface], device=device)
+    if outermost_rows:
+        wp.launch(KS.flag_interface_rows, dim=n, inputs=[kinds, outermost], outputs=[free_surface], device=device)
 
 
 def launch_curvature(
@@ -165,10 +169,10 @@ def launch_curvature(
 
 
 def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, device: str | None = None) -> dict:
-    """Curvature of a particle set's free surface as the solver sees it (number density eq. 5, eq. 11 flags and
-    the outermost particles, the curvature), for tests and tools: a dict of host arrays 'free_surface' (bool, the
-    liquid surface rows), 'curvature' [1/m] (each particle's own), 'smoothed' [1/m] (the value sigma kappa / sigma
-    the solver imposes), 'normals', 'outermost', 'contact', 'fitted'.
+    """Curvature of a particle set's free surface as the solver sees it (number density eq. 5, eq. 11 flags, with
+    params.outermost_surface_rows the outermost particles, the curvature), for tests and tools: a dict of host
+    arrays 'free_surface' (bool, the liquid surface rows), 'curvature' [1/m] (each particle's own), 'smoothed'
+    [1/m] (the value sigma kappa / sigma the solver imposes), 'normals', 'outermost', 'contact', 'fitted'.
 
     Args:
         positions: (N, 3) [m], z = 0 (2D).
@@ -218,7 +222,18 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
     curvature = wp.zeros(n, dtype=float, device=device)
     contact = wp.zeros(n, dtype=wp.uint8, device=device)
     fitted = wp.zeros(n, dtype=wp.uint8, device=device)
-    launch_interface_detection(c, pos, kinds_w, free_surface, neighbors, counts, out["guess"], outermost, device=device)
+    launch_interface_detection(
+        c,
+        pos,
+        kinds_w,
+        free_surface,
+        neighbors,
+        counts,
+        out["guess"],
+        outermost,
+        device=device,
+        outermost_rows=params.outermost_surface_rows,
+    )
     launch_curvature(
         c,
         pos,
@@ -243,7 +258,7 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
         device=device,
     )
     wp.synchronize_device(device)
-    liquid_surface = free_surface.numpy().astype(bool) & (np.asarray(kinds) == 0)  # eq. 11's and the outermost
+    liquid_surface = free_surface.numpy().astype(bool) & (np.asarray(kinds) == 0)  # the rows sigma kappa reaches
     return {
         "free_surface": liquid_surface,
         "curvature": curvature.numpy().copy(),
