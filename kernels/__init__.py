@@ -19,6 +19,23 @@ from .layout import (
     transpose_slots,
 )
 from .mafl import MAFLConstants, compute_relocation, convect_mafl, relocate_points
+from .multigrid import (
+    assemble_coarse_operator,
+    assign_aggregates,
+    coarsen_operator,
+    factor_dense,
+    fill_dense,
+    invert_stencil_diagonal,
+    prolong_to_cells,
+    prolong_to_rows,
+    restrict_row_residual,
+    restrict_stencil_residual,
+    smooth_cells_from_zero,
+    smooth_rows,
+    smooth_rows_from_zero,
+    smooth_stencil,
+    solve_dense,
+)
 from .neighbors import build_neighbor_list
 from .operators import evaluate_divergence, evaluate_gradient, evaluate_laplacian
 from .pcg import (
@@ -122,4 +139,20 @@ __all__ = [
     "update_running",
     "update_solution",
     "weight",
+    # issue 5: multigrid preconditioner
+    "assemble_coarse_operator",
+    "assign_aggregates",
+    "coarsen_operator",
+    "factor_dense",
+    "fill_dense",
+    "invert_stencil_diagonal",
+    "prolong_to_cells",
+    "prolong_to_rows",
+    "restrict_row_residual",
+    "restrict_stencil_residual",
+    "smooth_cells_from_zero",
+    "smooth_rows_from_zero",
+    "smooth_rows",
+    "smooth_stencil",
+    "solve_dense",
 ]

@@ -18,6 +18,7 @@ __all__ = [
     "ParameterError",
     "MAFL_SCHEMES",
     "PRESSURE_SOURCES",
+    "PRESSURE_PRECONDITIONERS",
 ]
 
 
@@ -27,6 +28,10 @@ MAFL_SCHEMES = ("upwind", "quick", "quickest")
 
 PRESSURE_SOURCES = ("density", "hs", "ecs", "mixed")
 """Values of MPSParams.pressure_source (issue 8)."""
+
+
+PRESSURE_PRECONDITIONERS = ("jacobi", "multigrid")
+"""Values of MPSParams.pressure_preconditioner (issue 5)."""
 
 
 class ParameterError(ValueError):
@@ -168,6 +173,20 @@ class MPSParams:
     particle_shifting: float = 0.0
     """A of the particle shift dr_i = -A l0^2 grad(n)_i / n0 after each step (Fickian shifting of Lind et al.
     2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
+    # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
+    # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
+    pressure_preconditioner: str = "jacobi"
+    """Preconditioner M of the pressure CG: "jacobi" (M = diag A) or "multigrid" (one symmetric V-cycle of
+    aggregation multigrid on a cell grid, Galerkin coarse operators rebuilt every step)."""
+    multigrid_cell_ratio: float = 2.0
+    """Side of the level-1 aggregation cells / l0 (2: ~4 particles per aggregate in 2D, ~8 in 3D)."""
+    multigrid_sweeps: int = 1
+    """Damped-Jacobi sweeps before and after each coarse correction of the V-cycle (the same number: M is symmetric)."""
+    multigrid_jacobi_weight: float = 0.9
+    """omega of the damped-Jacobi smoother; (0, 1] keeps omega lambda_max(D^-1 A) < 2, so M is positive definite."""
+    multigrid_over_correction: float = 1.6
+    """alpha: the coarse correction of each level is scaled by it (unsmoothed aggregation under-corrects smooth
+    errors; Notay 2010's over-correction); 1 = the plain Galerkin correction."""
 
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
@@ -211,6 +230,18 @@ class MPSParams:
                 f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "
                 f"vanishes), dim = {self.dim}"
             )
+        # issue 5: multigrid preconditioner
+        if self.pressure_preconditioner not in PRESSURE_PRECONDITIONERS:
+            raise ParameterError(
+                f"pressure_preconditioner = {self.pressure_preconditioner!r}: allowed values are "
+                f"{', '.join(PRESSURE_PRECONDITIONERS)}"
+            )
+        _check_range("multigrid_cell_ratio", self.multigrid_cell_ratio, 1.0, 4.0)
+        if not isinstance(self.multigrid_sweeps, int) or isinstance(self.multigrid_sweeps, bool):
+            raise ParameterError(f"multigrid_sweeps = {self.multigrid_sweeps!r}: must be an integer")
+        _check_range("multigrid_sweeps", self.multigrid_sweeps, 1, 8)
+        _check_range("multigrid_jacobi_weight", self.multigrid_jacobi_weight, 0.0, 1.0, open_lo=True)
+        _check_range("multigrid_over_correction", self.multigrid_over_correction, 0.5, 3.0)
         # issue 7
         _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
         _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)

@@ -47,7 +47,7 @@ class PCGResult:
 class JacobiPCG:
     """Work vectors for systems of a fixed size n; `solve` takes the matrix of kernels.pressure."""
 
-    def __init__(self, n: int, *, device, graph: str = "none", dtype=wp.float32):
+    def __init__(self, n: int, *, device, graph: str = "none", dtype=wp.float32, preconditioner=None):
         if graph not in GRAPH_MODES:
             raise ValueError(f"graph = {graph!r}: allowed values are {', '.join(GRAPH_MODES)}")
         if dtype not in (wp.float32, wp.float64):
@@ -72,6 +72,10 @@ class JacobiPCG:
         self._dot_views = [self.dots[k : k + 1] for k in range(4)]
         self._graphs: dict = {}
         self.last: PCGResult | None = None
+        # None: Jacobi, z = D^-1 r inside the vector kernels. Otherwise an object whose apply(r, z, status)
+        # overwrites z = M^-1 r after them on the device (warp_mps.multigrid; issue 5), M symmetric positive
+        # definite and a no-op once status[0] != 0.
+        self.preconditioner = preconditioner
 
     def _dot(self, a, b, slot: int) -> None:
         wp.utils.array_inner(a, b, out=self._dot_views[slot])
@@ -140,6 +144,9 @@ class JacobiPCG:
         )
         wp.launch(K.residual, dim=n, inputs=[rhs, self.q], outputs=[self.r], device=dev)
         wp.launch(K.start_iteration, dim=n, inputs=[self.r, inv_diagonal], outputs=[self.z, self.p], device=dev)
+        if self.preconditioner is not None:
+            self.preconditioner.apply(self.r, self.z, self.status)
+            wp.copy(self.p, self.z)
         self._dot(self.r, self.z, 1)
         self._dot(self.r, self.r, 2)
         self._dot(rhs, rhs, 3)
@@ -194,6 +201,8 @@ class JacobiPCG:
                 outputs=[self.x, self.r, self.z],
                 device=dev,
             )
+            if self.preconditioner is not None:
+                self.preconditioner.apply(self.r, self.z, self.status)
             self._dot(self.r, self.z, 1)
             self._dot(self.r, self.r, 2)
             wp.launch(K.compute_beta, dim=1, inputs=[self.dots, self.scalars, self.status], device=dev)

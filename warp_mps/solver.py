@@ -125,7 +125,17 @@ class MPSSolver:
         if graph == "auto":
             graph = "batch"  # "while" falls back to it on CUDA (warp_mps.pcg), and is no faster on the CPU
         cg_dtype = wp.float64 if params.cg_precision == "float64" else wp.float32
-        self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype)
+        self.multigrid = None  # issue 5: the multigrid preconditioner, only when params ask for it
+        if params.pressure_preconditioner == "multigrid":
+            from .multigrid import MultigridPreconditioner
+
+            # a fixed grid over the scene's initial bounding box (walls included; r* outside is clamped to it)
+            local = self._to_local(positions[kinds != 2])  # 2 = dummy: never an unknown of eq. 10
+            self.multigrid = MultigridPreconditioner(
+                n, params=params, lower=local.min(axis=0), upper=local.max(axis=0), device=d, dtype=cg_dtype
+            )
+            log.info("multigrid preconditioner: %s", self.multigrid.describe())
+        self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype, preconditioner=self.multigrid)
 
         # [0] dt [s], [1] 1/dt^2: read by the kernels on the device, so the captured stage graphs replay each step's dt
         self._time_step = wp.zeros(2, dtype=float, device=d)
@@ -541,6 +551,21 @@ class MPSSolver:
                 outputs=[self.rhs, self.pcg.x],
                 device=self.device,
             )
+        if self.multigrid is not None:
+            self._setup_multigrid()
+
+    def _setup_multigrid(self) -> None:
+        """Aggregates at r* and the Galerkin coarse operators of this step's matrix (issue 5)."""
+        self.multigrid.setup(
+            self.positions_star,
+            self.kinds,
+            self.free_surface,
+            self.matrix_columns,
+            self.matrix_counts,
+            self.off_diagonal,
+            self.diagonal,
+            self.inv_diagonal,
+        )
 
     def add_surface_pressure_source(self, fill, *, graph_safe: bool = True) -> wp.array:
         """Register `fill()`, which ADDS its part of the free-surface rows' Dirichlet values [Pa] to
