@@ -211,6 +211,12 @@ BAD_PARAMS = {
     "higher_order_laplacian": (1, "higher_order_laplacian = 1: allowed values are True, False"),
     "cmps_gradient": ("yes", "cmps_gradient = 'yes': allowed values are True, False"),
     "particle_shifting": (11.0, "particle_shifting = 11.0: allowed range is [0, 10]"),
+    # issue 5: multigrid preconditioner
+    "pressure_preconditioner": ("amg", "pressure_preconditioner = 'amg': allowed values are jacobi, multigrid"),
+    "multigrid_cell_ratio": (0.5, "multigrid_cell_ratio = 0.5: allowed range is [1, 4]"),
+    "multigrid_sweeps": (0, "multigrid_sweeps = 0: allowed range is [1, 8]"),
+    "multigrid_jacobi_weight": (1.2, "multigrid_jacobi_weight = 1.2: allowed range is (0, 1]"),
+    "multigrid_over_correction": (4.0, "multigrid_over_correction = 4.0: allowed range is [0.5, 3]"),
 }
 
 

@@ -8,6 +8,7 @@ system with each preconditioner, from the warm start a run uses (last step's pre
 Times: the median of --repeat solves after one warm-up solve, as process CPU time (the machine's cores are
 shared with other jobs, so wall time also counts their load) and wall time.
 `--plot PNG` draws iterations and time per solve against N from the JSON (log-log).
+`--variants --counts 16000 64000` varies one multigrid parameter at a time around the defaults instead.
 """
 
 from __future__ import annotations
@@ -128,6 +129,54 @@ def study(args) -> dict:
     return report
 
 
+VARIANTS = [
+    {},
+    {"multigrid_over_correction": 1.0},
+    {"multigrid_over_correction": 1.3},
+    {"multigrid_over_correction": 2.0},
+    {"multigrid_jacobi_weight": 0.6},
+    {"multigrid_jacobi_weight": 0.8},
+    {"multigrid_jacobi_weight": 1.0},
+    {"multigrid_sweeps": 2},
+    {"multigrid_cell_ratio": 3.0},
+    {"coarsest_cells": 16},
+    {"coarsest_cells": 256},
+]
+
+
+def variants(args) -> None:
+    """One-factor variations around the defaults (and COARSEST_CELLS) on the same systems: iterations and CPU ms."""
+    from warp_mps import multigrid as mg_module
+
+    wp.config.log_level = wp.LOG_WARNING
+    print("| scene | particles | variant | iterations (warm / x=0) | solve [ms CPU] | set-up [ms CPU] |")
+    print("|---|---|---|---|---|---|")
+    default_coarsest = mg_module.COARSEST_CELLS
+    for scene_name in args.scenes:
+        for count in args.counts:
+            s = prepared_solver(scene_name, count, args.dim, args.warmup_steps, MPSParams())
+            for variant in VARIANTS:
+                changes = dict(variant)
+                mg_module.COARSEST_CELLS = changes.pop("coarsest_cells", default_coarsest)
+                s.multigrid = s.make_multigrid(s.params.replace(**changes), dtype=s.pcg.dtype)
+                mg_module.COARSEST_CELLS = default_coarsest
+                s._setup_multigrid()
+                use(s, s.multigrid)
+                r = measure(s, args.repeat)
+                setup = []
+                for _ in range(args.repeat):
+                    c0 = time.process_time()
+                    s._setup_multigrid()
+                    setup.append(time.process_time() - c0)
+                name = ", ".join(f"{k} = {v}" for k, v in variant.items()) or "defaults"
+                print(
+                    f"| {scene_name.replace('_', ' ')} | {s.particle_count:,} | {name} "
+                    f"| {r['warm']['iterations']} / {r['zero']['iterations']} | {r['warm']['cpu_s'] * 1e3:.1f} "
+                    f"| {np.median(setup) * 1e3:.1f} |",
+                    flush=True,
+                )
+
+
 def plot(report: dict, path: str) -> None:
     import matplotlib
 
@@ -163,6 +212,27 @@ def plot(report: dict, path: str) -> None:
     fig.savefig(path, dpi=120)
 
 
+def markdown(report: dict) -> str:
+    """The table of docs/multigrid.md: iterations (warm start / from 0) and CPU ms per solve."""
+    lines = [
+        "| scene | particles | unknowns | Jacobi iterations (warm / x=0) | multigrid iterations (warm / x=0) "
+        "| Jacobi solve [ms CPU] | multigrid solve [ms CPU] | multigrid set-up [ms CPU] | speed-up (solve + set-up) "
+        "| cell levels |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in report["runs"]:
+        j, m = r["jacobi"], r["multigrid"]
+        total = m["warm"]["cpu_s"] + r["multigrid_setup_cpu_s"]
+        its = " | ".join(f"{x['warm']['iterations']} / {x['zero']['iterations']}" for x in (j, m))
+        ms = f"{j['warm']['cpu_s'] * 1e3:.1f} | {m['warm']['cpu_s'] * 1e3:.1f} | {r['multigrid_setup_cpu_s'] * 1e3:.1f}"
+        levels = r["levels"].split(" (")[1].split(" cells")[0]
+        lines.append(
+            f"| {r['scene'].replace('_', ' ')} | {r['particles']:,} | {r['unknowns']:,} | {its} | {ms} "
+            f"| {j['warm']['cpu_s'] / total:.2f} | {levels} |"
+        )
+    return "\n".join(lines)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--counts", type=int, nargs="+", default=[1000, 4000, 16000, 64000])
@@ -173,7 +243,11 @@ def main() -> None:
     parser.add_argument("--json", default=None)
     parser.add_argument("--plot", default=None, help="PNG path; with --from-json, plot only")
     parser.add_argument("--from-json", default=None)
+    parser.add_argument("--variants", action="store_true", help="the parameter variations (docs/multigrid.md)")
     args = parser.parse_args()
+    if args.variants:
+        variants(args)
+        return
     if args.from_json:
         with open(args.from_json) as f:
             report = json.load(f)
@@ -182,6 +256,7 @@ def main() -> None:
         if args.json:
             with open(args.json, "w") as f:
                 json.dump(report, f, indent=2)
+    print(markdown(report))
     if args.plot:
         plot(report, args.plot)
 

@@ -213,6 +213,25 @@ def benchmark_state(
         rows_out["whole step, no stage graphs"] = _time(lambda: s.step(dt), repeat, s.device)
         s._stage_graphs = graphs
 
+    # Issue 5: the multigrid-preconditioned CG on the same state (the Jacobi rows above are the default path):
+    # its set-up (aggregation, Galerkin operators, coarsest factor; once per step), the solve, and the whole step.
+    s._build_neighbors()  # the next step's system again, as timed above
+    s._apply_explicit_forces()
+    s._compute_number_density()
+    s._detect_free_surface()
+    s._assemble_pressure()
+    multigrid = s.make_multigrid(p.replace(pressure_preconditioner="multigrid"), dtype=pcg.dtype)
+    s.multigrid, pcg.preconditioner = multigrid, multigrid
+    s._setup_multigrid()
+    rows_out["multigrid set-up"] = _time(s._setup_multigrid, repeat, s.device)
+    cg_solve()  # warm: compile, capture the batches
+    rows_out["CG solve, multigrid"] = _time(cg_solve, repeat, s.device)
+    cg_multigrid = pcg.last
+    if s._stage_graphs is not None:
+        s._stage_graphs = {}  # captured again, with the multigrid set-up in the stages before the solve
+    s.step(dt)  # warm
+    rows_out["whole step, multigrid"] = _time(lambda: s.step(dt), repeat, s.device)
+
     def summary(ts):
         return {
             "median_s": float(np.median(ts)),
@@ -227,6 +246,11 @@ def benchmark_state(
         "dim": dim,
         "pairs": pairs,
         "cg": {"iterations": cg.iterations, "relative_residual": cg.relative_residual, "graph": pcg.graph},
+        "cg_multigrid": {
+            "iterations": cg_multigrid.iterations,
+            "relative_residual": cg_multigrid.relative_residual,
+            "levels": multigrid.describe(),
+        },
         "stages": {k: summary(v) for k, v in rows_out.items()},
     }
     st = result["stages"]
@@ -234,6 +258,7 @@ def benchmark_state(
         st[f"CG start + {iter_batch} iterations (uncaptured)"]["median_s"] / iter_batch
     )
     result["particle_steps_per_s"] = s.particle_count / st["whole step"]["median_s"]
+    result["particle_steps_per_s_multigrid"] = s.particle_count / st["whole step, multigrid"]["median_s"]
     # Compulsory traffic [B], each array element moved once (gathers of x / positions assumed cached):
     # mat-vec: counts, diagonal, x, y (4 B each per row) + column index and value per stored entry;
     # number density: positions (12 B) + count + n per particle, one 4 B index per listed neighbour.
@@ -270,6 +295,14 @@ def _markdown(report: dict) -> str:
             f"{r['cg']['iterations']} iterations to {r['cg']['relative_residual']:.1e} ({r['cg']['graph']} graph); "
             f"{r['particle_steps_per_s']:.3g} particle-steps/s"
         )
+        if "cg_multigrid" in r:
+            mg = r["cg_multigrid"]
+            lines.append("")
+            lines.append(
+                f"multigrid-preconditioned CG (pressure_preconditioner = multigrid; {mg['levels']}): "
+                f"{mg['iterations']} iterations to {mg['relative_residual']:.1e}; "
+                f"{r['particle_steps_per_s_multigrid']:.3g} particle-steps/s"
+            )
         lines.append("")
         lines.append("| stage | median [ms] | p10-p90 [ms] | interactions/s | bytes moved | of copy bandwidth |")
         lines.append("|---|---|---|---|---|---|")

@@ -160,7 +160,7 @@ class JacobiPCG:
 
     def _graph(self, mode: str, matrix, inv_diagonal, check_every: int):
         """The captured batch of iterations, or the whole device-side loop, built once per matrix arrays."""
-        key = (mode, check_every, id(inv_diagonal), *(id(a) for a in matrix))
+        key = (mode, check_every, id(self.preconditioner), id(inv_diagonal), *(id(a) for a in matrix))
         graph = self._graphs.get(key)
         if graph is None:
             with wp.ScopedCapture(device=self.device, force_module_load=True) as capture:

@@ -127,14 +127,7 @@ class MPSSolver:
         cg_dtype = wp.float64 if params.cg_precision == "float64" else wp.float32
         self.multigrid = None  # issue 5: the multigrid preconditioner, only when params ask for it
         if params.pressure_preconditioner == "multigrid":
-            from .multigrid import MultigridPreconditioner
-
-            # a fixed grid over the scene's initial bounding box (walls included; r* outside is clamped to it)
-            local = self._to_local(positions[kinds != 2])  # 2 = dummy: never an unknown of eq. 10
-            self.multigrid = MultigridPreconditioner(
-                n, params=params, lower=local.min(axis=0), upper=local.max(axis=0), device=d, dtype=cg_dtype
-            )
-            log.info("multigrid preconditioner: %s", self.multigrid.describe())
+            self.multigrid = self.make_multigrid(params, dtype=cg_dtype)
         self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype, preconditioner=self.multigrid)
 
         # [0] dt [s], [1] 1/dt^2: read by the kernels on the device, so the captured stage graphs replay each step's dt
@@ -553,6 +546,24 @@ class MPSSolver:
             )
         if self.multigrid is not None:
             self._setup_multigrid()
+
+    def make_multigrid(self, params: MPSParams, *, dtype=wp.float32):
+        """A multigrid preconditioner (warp_mps.multigrid) for this solver's system: its cell grid is fixed over
+        the scene's initial bounding box of the solved kinds (fluid and walls; r* outside is clamped to it)."""
+        from .multigrid import MultigridPreconditioner
+
+        solved = self.scene.kinds != 2  # 2 = dummy: never an unknown of eq. 10
+        local = self._to_local(self.scene.positions[solved])
+        multigrid = MultigridPreconditioner(
+            self.particle_count,
+            params=params,
+            lower=local.min(axis=0),
+            upper=local.max(axis=0),
+            device=self.device,
+            dtype=dtype,
+        )
+        log.info("multigrid preconditioner: %s", multigrid.describe())
+        return multigrid
 
     def _setup_multigrid(self) -> None:
         """Aggregates at r* and the Galerkin coarse operators of this step's matrix (issue 5)."""
