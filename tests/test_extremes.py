@@ -220,6 +220,12 @@ BAD_PARAMS = {
     "bubble_cover_radius": (0.5, "bubble_cover_radius = 0.5: allowed range is [0.71, 1.5]"),
     "bubble_minimum_area": (-1.0, "bubble_minimum_area = -1.0: allowed range is [0, 1e+06]"),
     "bubble_stiffness": (0.0, "bubble_stiffness = 0.0: allowed range is (0, 1e+09]"),
+    # issue 5: multigrid preconditioner
+    "pressure_preconditioner": ("amg", "pressure_preconditioner = 'amg': allowed values are jacobi, multigrid"),
+    "multigrid_cell_ratio": (0.5, "multigrid_cell_ratio = 0.5: allowed range is [1, 4]"),
+    "multigrid_sweeps": (0, "multigrid_sweeps = 0: allowed range is [1, 8]"),
+    "multigrid_jacobi_weight": (1.2, "multigrid_jacobi_weight = 1.2: allowed range is (0, 1]"),
+    "multigrid_over_correction": (4.0, "multigrid_over_correction = 4.0: allowed range is [0.5, 3]"),
 }
 
 
