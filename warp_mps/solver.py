@@ -125,7 +125,10 @@ class MPSSolver:
         if graph == "auto":
             graph = "batch"  # "while" falls back to it on CUDA (warp_mps.pcg), and is no faster on the CPU
         cg_dtype = wp.float64 if params.cg_precision == "float64" else wp.float32
-        self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype)
+        self.multigrid = None  # issue 5: the multigrid preconditioner, only when params ask for it
+        if params.pressure_preconditioner == "multigrid":
+            self.multigrid = self.make_multigrid(params, dtype=cg_dtype)
+        self.pcg = JacobiPCG(n, device=d, graph=graph, dtype=cg_dtype, preconditioner=self.multigrid)
 
         # [0] dt [s], [1] 1/dt^2: read by the kernels on the device, so the captured stage graphs replay each step's dt
         self._time_step = wp.zeros(2, dtype=float, device=d)
@@ -403,7 +406,7 @@ class MPSSolver:
         self._compute_number_density()  # n* at r* (eq. 5)
         self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
         if self.surface_tension is not None:
-            self.surface_tension.detect_interface()  # + the outermost particles as surface rows (issue 9)
+            self.surface_tension.detect_interface()  # normals, outermost particles (optionally surface rows; issue 9)
         if self.surface_pressure is not None:
             self._fill_surface_pressure()  # P = s_i there instead (gas pressure, sigma kappa; issue 9)
         self._assemble_pressure()  # eq. 10 with the Laplacian model
@@ -563,6 +566,39 @@ class MPSSolver:
                 outputs=[self.rhs, self.pcg.x],
                 device=self.device,
             )
+        if self.multigrid is not None:
+            self._setup_multigrid()
+
+    def make_multigrid(self, params: MPSParams, *, dtype=wp.float32):
+        """A multigrid preconditioner (warp_mps.multigrid) for this solver's system: its cell grid is fixed over
+        the scene's initial bounding box of the solved kinds (fluid and walls; r* outside is clamped to it)."""
+        from .multigrid import MultigridPreconditioner
+
+        solved = self.scene.kinds != 2  # 2 = dummy: never an unknown of eq. 10
+        local = self._to_local(self.scene.positions[solved])
+        multigrid = MultigridPreconditioner(
+            self.particle_count,
+            params=params,
+            lower=local.min(axis=0),
+            upper=local.max(axis=0),
+            device=self.device,
+            dtype=dtype,
+        )
+        log.info("multigrid preconditioner: %s", multigrid.describe())
+        return multigrid
+
+    def _setup_multigrid(self) -> None:
+        """Aggregates at r* and the Galerkin coarse operators of this step's matrix (issue 5)."""
+        self.multigrid.setup(
+            self.positions_star,
+            self.kinds,
+            self.free_surface,
+            self.matrix_columns,
+            self.matrix_counts,
+            self.off_diagonal,
+            self.diagonal,
+            self.inv_diagonal,
+        )
 
     def add_surface_pressure_source(self, fill, *, graph_safe: bool = True) -> wp.array:
         """Register `fill()`, which ADDS its part of the free-surface rows' Dirichlet values [Pa] to
