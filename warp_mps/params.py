@@ -173,6 +173,24 @@ class MPSParams:
     particle_shifting: float = 0.0
     """A of the particle shift dr_i = -A l0^2 grad(n)_i / n0 after each step (Fickian shifting of Lind et al.
     2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
+    # -- issue 9 (engineer A): surface tension and contact angle (warp_mps.surface_tension, kernels.surface_tension).
+    # Off at surface_tension = 0: nothing is allocated or launched. 2D only.
+    surface_tension: float = 0.0
+    """sigma [N/m] of the liquid's free surface (water at 100 C: 0.0589): the Dirichlet value of a free-surface row
+    is sigma kappa (Young-Laplace, kappa > 0 where the liquid is convex); 0 = off."""
+    contact_angle: float = 90.0
+    """Static contact angle theta [deg] at walls, measured in the liquid (kernels.surface_tension: the normal of a
+    contact-line particle is set to theta, the wall adhesion of Brackbill et al. 1992); 90 = no contact-angle
+    condition (the measured normal is kept)."""
+    curvature_fit_radius: float = 4.0
+    """Radius / l0 of the colour normal and of the turning-angle fit that gives the curvature."""
+    curvature_smoothing_radius: float = 4.0
+    """Radius / l0 of the average of the curvature over the surface neighbours (0 = none)."""
+    contact_line_band: float = 2.0
+    """Height / l0 above the wall surface within which a surface particle takes the contact-angle normal."""
+    outermost_surface_rows: bool = False
+    """Make the outermost fluid particles (the cone test of kernels.surface_tension) free-surface rows of eq. 10
+    too, besides eq. 11's: helps a drop at low viscosity, harms a rising vapour bubble (docs/boiling.md); off."""
     # -- issue 9 (engineer B): vapour bubbles and phase change (docs/boiling.md; warp_mps.phase_change,
     # warp_mps.bubbles); read only by scenes that declare 'phase_change' or 'bubbles' ------------------------
     saturation_temperature: float = 373.15
@@ -251,6 +269,28 @@ class MPSParams:
                 f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "
                 f"vanishes), dim = {self.dim}"
             )
+        # issue 9 (engineer A): surface tension
+        _check_range("surface_tension", self.surface_tension, 0.0, 10.0)
+        _check_range("contact_angle", self.contact_angle)  # finite
+        if not 0.0 < self.contact_angle < 180.0:
+            raise ParameterError(f"contact_angle = {self.contact_angle!r}: allowed range is (0, 180) deg")
+        _check_range("curvature_fit_radius", self.curvature_fit_radius, 2.0, 10.0)
+        _check_range("curvature_smoothing_radius", self.curvature_smoothing_radius, 0.0, 10.0)
+        _check_range("contact_line_band", self.contact_line_band, 0.5, 10.0)
+        if not isinstance(self.outermost_surface_rows, bool):
+            raise ParameterError(
+                f"outermost_surface_rows = {self.outermost_surface_rows!r}: allowed values are True, False"
+            )
+        if self.surface_tension > 0.0:
+            if self.dim != 2:
+                raise ParameterError(f"surface_tension = {self.surface_tension!r}: 2D only (the curvature), dim = 3")
+            reach = self.search_radius_ratio - 2.0 * self.courant  # pairs the per-step list holds at r*
+            for name in ("curvature_fit_radius", "curvature_smoothing_radius"):
+                if getattr(self, name) > reach:
+                    raise ParameterError(
+                        f"{name} = {getattr(self, name)!r}: must be <= {reach:g} l0 with surface tension on, the "
+                        "neighbour list's reach (search radius less 2 courant; raise neighbor_skin)"
+                    )
         # issue 9 (engineer B)
         _check_range("saturation_temperature", self.saturation_temperature, 0.0, 1.0e4, open_lo=True)
         _check_range("latent_heat", self.latent_heat, 0.0, 1.0e8, open_lo=True)

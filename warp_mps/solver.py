@@ -10,7 +10,7 @@ import numpy as np
 import warp as wp
 
 from . import kernels as K
-from .checks import validate_run, viscous_time_step_limit
+from .checks import capillary_time_step_limit, validate_run, viscous_time_step_limit
 from .params import LatticeConstants, MPSParams, lattice_constants
 from .pcg import JacobiPCG
 from .pressure_options import make_quiet_constants, quiet_assembly
@@ -188,6 +188,12 @@ class MPSSolver:
             self.mafl = MAFLConvection(n, params=params, device=d)
             self._relocation_fraction = relocation_fraction(scene.relocation, params)
             self._positions_previous = wp.zeros_like(self.positions)
+        # Issue 9: surface tension sigma kappa at the free-surface rows (warp_mps.surface_tension), only when on.
+        self.surface_tension = None
+        if params.surface_tension > 0.0:
+            from .surface_tension import SurfaceTensionStage
+
+            self.surface_tension = SurfaceTensionStage(self)
         self.phase_change = None  # issue 9: evaporation at the free surface (warp_mps.phase_change)
         if "phase_change" in scene.physics:
             from .phase_change import PhaseChangeStage
@@ -346,6 +352,8 @@ class MPSSolver:
             dt = min(dt, viscous_time_step_limit(p, self.lattice))
         if self.thermal is not None:
             dt = min(dt, self.thermal.time_step_limit)
+        if self.surface_tension is not None:
+            dt = min(dt, capillary_time_step_limit(p))  # issue 9: capillary waves (Brackbill 1992)
         return dt
 
     def advance_to(self, target_time: float, on_step=None) -> StepStats | None:
@@ -397,6 +405,8 @@ class MPSSolver:
             self._apply_collisions()  # short-range inelastic pairs (textbook; optional)
         self._compute_number_density()  # n* at r* (eq. 5)
         self._detect_free_surface()  # n* < beta n0 -> P = 0 (eq. 11)
+        if self.surface_tension is not None:
+            self.surface_tension.detect_interface()  # normals, outermost particles (optionally surface rows; issue 9)
         if self.surface_pressure is not None:
             self._fill_surface_pressure()  # P = s_i there instead (gas pressure, sigma kappa; issue 9)
         self._assemble_pressure()  # eq. 10 with the Laplacian model
@@ -723,7 +733,9 @@ class MPSSolver:
         if self.params.cmps_gradient:
             self._correct_cmps()
             return
-        if self.bubbles is not None:  # gas pressure on the bubbles' surface particles (issue 9, kernels.bubbles)
+        if self.bubbles is not None or self.surface_tension is not None:
+            # eq. 6 with P_i kept at surface particles: a gas pressure (bubbles) or sigma kappa (surface tension)
+            # on the Dirichlet rows (issue 9, kernels.bubbles)
             wp.launch(
                 K.apply_pressure_gradient_gas,
                 dim=self.particle_count,
