@@ -23,12 +23,16 @@ groups = {}  # (device name, dim) -> [(particles, ms, date)], joined over files 
 for path in args.bench:
     rep = json.load(open(path))
     for r in rep["runs"]:
-        key = (rep["device_name"], rep["dim"])
-        groups.setdefault(key, []).append((r["particles"], r["stages"]["whole step"]["median_s"] * 1e3, rep["date"]))
-for (name, dim), pts in groups.items():
+        for stage, solver in (("whole step", "Jacobi"), ("whole step, multigrid", "multigrid")):
+            if stage in r["stages"]:
+                key = (rep["device_name"], rep["dim"], solver)
+                groups.setdefault(key, []).append((r["particles"], r["stages"][stage]["median_s"] * 1e3, rep["date"]))
+for (name, dim, solver), pts in groups.items():
     pts.sort()
     dates = sorted({d for _, _, d in pts})
-    ax.loglog([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"bench, {name} {dim}D ({', '.join(dates)})")
+    style = "o-" if solver == "Jacobi" else "D-"
+    label = f"bench, {name} {dim}D, {solver}-PCG ({', '.join(dates)})"
+    ax.loglog([p[0] for p in pts], [p[1] for p in pts], style, label=label)
 for spec in args.runs:
     path, _, note = spec.partition("=")
     by_device = {}

@@ -9,7 +9,7 @@ lowest surface between it and one wavelength seaward).
 
 Crests are followed one by one (`surface_crests`): the local maxima of the main body's surface profile (top of
 each column of width l0) that stand above the still-water level and rise at least `min_prominence` above the
-surface half a wavelength seaward, seaward of the still-water shoreline. The swash tongue running up the dry
+surface half a wavelength seaward, where the still water is at least 2 l0 deep. The swash tongue running up the
 beach is thus never a crest (it was, when the crest was the body's highest point shoreward of the toe: on a
 beach the swash is often higher than the steepening wave). After onset the breaking crest is tracked from
 frame to frame (the crest nearest to where it would be at its celerity), and the front is taken around it.
@@ -95,7 +95,7 @@ def surface_crests(
     gravity=9.81,
     x_min=-np.inf,
 ):
-    """The wave crests of the main body between x_min and the still-water shoreline, seaward first.
+    """The wave crests of the main body between x_min and where the still water is 2 l0 deep, seaward first.
 
     A crest is a column whose top is the highest within +-2 columns (the first of a flat top; both neighbours
     present), above the still-water level, and at least `min_prominence` [m] above the lowest top within half a
@@ -106,10 +106,12 @@ def surface_crests(
     cx, top = surface_profile(x, y, spacing)
     eta = top + 0.5 * spacing - depth
     n = len(cx)
-    shoreline = toe + depth / slope if slope > 0.0 else np.inf
+    # seaward of where the still water is 2 l0 deep: shoreward of it a "crest" is the swash's leading edge, which
+    # runs at the kinematic limit by nature (measured at h/l0 = 30: the first ramp wave "broke" in 2 mm of water)
+    shoreline = toe + (depth - 2.0 * spacing) / slope if slope > 0.0 else np.inf
     found = []
     for k in range(n):
-        if eta[k] <= 0.0 or not (x_min <= cx[k] < shoreline - spacing):
+        if eta[k] <= 0.0 or not (x_min <= cx[k] < shoreline):
             continue
         if k < 2 or k + 2 >= n:  # the profile ends within the window: not a confirmed maximum
             continue

@@ -314,10 +314,12 @@ def wave_breaking(params: MPSParams, options: WaveBreakingOptions) -> Scene:
     x_min = -(layers + math.ceil(excursion / l0) + 2) * l0
     # fixed bed: lattice cells below the bed surface, wall for the first cell depth, dummy to `layers`
     ix = np.arange(math.floor(x_min / l0), math.ceil((crest + layers * l0) / l0))
-    iy = np.arange(-layers - 1, math.ceil(top / l0))
+    # an end wall at the top of the beach, `freeboard` high: swash that runs over the crest (measured at h/l0 = 34,
+    # H = 6 cm: a particle left the domain there at t = 5.6 s) falls back instead of leaving the tank
+    iy = np.arange(-layers - 1, math.ceil((top + o.freeboard) / l0))
     gx, gy = np.meshgrid((ix + 0.5) * l0, (iy + 0.5) * l0, indexing="ij")
     gx, gy = gx.ravel(), gy.ravel()
-    d = _bed_signed_distance(gx, gy, toe, o.slope)
+    d = np.minimum(_bed_signed_distance(gx, gy, toe, o.slope), crest - gx)
     # The solved wall band is 1.5 l0 deep: on the flat bed that is the one row at -l0/2, but on the slope the
     # lattice steps, and a 1 l0 band leaves columns whose wall particle sits ~l0 below the surface: fluid
     # there is pushed by nothing (dummies carry no pressure) and, measured, leaks through the beach.
