@@ -217,6 +217,7 @@ BAD_PARAMS = {
     "multigrid_sweeps": (0, "multigrid_sweeps = 0: allowed range is [1, 8]"),
     "multigrid_jacobi_weight": (1.2, "multigrid_jacobi_weight = 1.2: allowed range is (0, 1]"),
     "multigrid_over_correction": (4.0, "multigrid_over_correction = 4.0: allowed range is [0.5, 3]"),
+    "multigrid_coarsest_cells": (0, "multigrid_coarsest_cells = 0: allowed range is [1, 1024]"),
 }
 
 

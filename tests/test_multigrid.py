@@ -17,7 +17,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 import warp as wp
 
-from warp_mps import MPSParams, MPSSolver, build_scene, multigrid, validation
+from warp_mps import MPSParams, MPSSolver, build_scene, validation
 from warp_mps.multigrid import level_shapes
 from warp_mps.params import ParameterError
 
@@ -25,7 +25,8 @@ U32 = 2.0**-24  # float32 unit round-off
 U64 = 2.0**-53
 DT = 1.0e-3  # [s]: the first step of a run at rest
 
-# Small tanks; the fixture small_coarsest lowers COARSEST_CELLS so that they still have several stencil levels.
+# Small tanks: coarsened to <= 8 cells (multigrid_coarsest_cells; the default 64 would leave them one stencil
+# level above the dense one), so that the V-cycle passes through several stencil levels.
 SCENES = {
     "still_water-2d": (2, 0.004, "still_water", {"water_depth": 0.1, "tank_width": 0.1, "tank_height": 0.12}),
     "dam_break-2d": (
@@ -43,17 +44,12 @@ SCENES = {
 }
 
 
-@pytest.fixture
-def small_coarsest(monkeypatch):
-    """Coarsen to <= 8 cells (the default 64 would leave these tanks one stencil level above the dense one)."""
-    monkeypatch.setattr(multigrid, "COARSEST_CELLS", 8)
-
-
 def assembled(name: str, device: str, **changes) -> MPSSolver:
     """Scene `name` with the multigrid preconditioner, through the stages of one step up to the assembly of
     eq. 10 and the multigrid set-up (as tests/test_pressure_solve.py does for the Jacobi path)."""
     dim, spacing, scene_name, options = SCENES[name]
-    params = MPSParams(dim=dim, particle_spacing=spacing, pressure_preconditioner="multigrid", **changes)
+    settings = {"pressure_preconditioner": "multigrid", "multigrid_coarsest_cells": 8, **changes}
+    params = MPSParams(dim=dim, particle_spacing=spacing, **settings)
     solver = MPSSolver(build_scene(scene_name, params, **options), params, device=device)
     solver._build_neighbors()
     solver._set_time_step(DT)
@@ -63,8 +59,7 @@ def assembled(name: str, device: str, **changes) -> MPSSolver:
     solver._detect_free_surface()
     solver._assemble_pressure()
     assert int(solver._overflow.numpy()[0]) == 0, "neighbour list overflowed: the stored rows are truncated"
-    if multigrid.COARSEST_CELLS <= 8:
-        assert len(solver.multigrid.levels) >= 3, "too small: the V-cycle would have no stencil level below level 1"
+    assert len(solver.multigrid.levels) >= 3, "too small: the V-cycle would have no stencil level below level 1"
     return solver
 
 
@@ -115,7 +110,7 @@ def test_level_shapes():
 
 
 @pytest.mark.parametrize("name", list(SCENES))
-def test_galerkin_operators(device, name, small_coarsest):
+def test_galerkin_operators(device, name):
     # Reference: A_1 = P^T A P with P_iI = 1 for the unknown row i in cell I (scipy, float64 from the float32 A),
     # then A_{l+1} = P_l^T A_l P_l for every 2 x 2 (x 2) merge, each built from the device's previous level.
     # Each device entry is a float32 sum of the same K terms in another order: |error| <= K u sum |terms|
@@ -168,7 +163,7 @@ def explicit_preconditioner(solver: MPSSolver) -> tuple[np.ndarray, np.ndarray]:
 
 
 @pytest.mark.parametrize("name", ["still_water-2d", "dam_break-2d", "still_water-3d"])
-def test_vcycle_symmetric_positive_definite(device, name, small_coarsest):
+def test_vcycle_symmetric_positive_definite(device, name):
     # In exact arithmetic M^-1 = the V-cycle is symmetric (the same Jacobi sweeps before and after, exact
     # coarsest solve) and positive definite (0 < omega lambda(D^-1 A) < 2; warp_mps.multigrid). In float64
     # (cg_precision) its columns are each a chain of ~(levels x stencil slots) roundings of size u |M|:
@@ -187,7 +182,7 @@ def test_vcycle_symmetric_positive_definite(device, name, small_coarsest):
     assert abs(lhs - rhs) <= 1e4 * U64 * np.abs(x) @ np.abs(M) @ np.abs(y), (lhs, rhs)
 
 
-def test_vcycle_float32_positive(device, small_coarsest):
+def test_vcycle_float32_positive(device):
     # The float32 V-cycle (the default precision) is symmetric to float32 rounding, 1e4 u32 relative, and its
     # symmetric part stays definite: the property the CG's r.z > 0 relies on.
     solver = assembled("still_water-2d", device)
@@ -204,7 +199,7 @@ def export_unknowns(solver: MPSSolver):
 
 
 @pytest.mark.parametrize("name", list(SCENES))
-def test_multigrid_pcg_agrees_with_direct_solve(device, name, small_coarsest):
+def test_multigrid_pcg_agrees_with_direct_solve(device, name):
     # As tests/test_pressure_solve.py::test_pcg_agrees_with_direct_solve for the Jacobi CG: the reported
     # residual meets the tolerance, the true float64 residual of the float32 iterate is within the rounding
     # gap sqrt((it + 1) K) u (1 + || |A| |x| || / ||b||) of it, and the forward error is within cond(A) x the
@@ -240,7 +235,7 @@ def test_multigrid_pcg_agrees_with_direct_solve(device, name, small_coarsest):
     assert iterations < jacobi_iterations, f"multigrid {iterations} >= Jacobi {jacobi_iterations} iterations"
 
 
-def test_float64_cg_with_multigrid(device, small_coarsest):
+def test_float64_cg_with_multigrid(device):
     # cg_precision = "float64": the V-cycle runs in float64 too; the true residual then tracks the reported
     # one to float64 rounding of the float32 matrix entries, far below a 1e-9 tolerance's gap.
     solver = assembled("still_water-2d", device, cg_precision="float64", cg_tolerance=1e-9)
@@ -270,6 +265,8 @@ def test_default_allocates_no_multigrid():
         ("multigrid_jacobi_weight", 0.0),
         ("multigrid_jacobi_weight", 1.2),
         ("multigrid_over_correction", 4.0),
+        ("multigrid_coarsest_cells", 0),
+        ("multigrid_coarsest_cells", 8.0),
     ],
 )
 def test_parameters_validated(field, value):
@@ -278,15 +275,40 @@ def test_parameters_validated(field, value):
 
 
 def test_dam_break_front_agrees_with_jacobi():
-    # The dam break at a/l0 = 10 to T = 2 with each preconditioner. Both CGs meet the same tolerance, so the
-    # runs differ by solver round-off amplified by the flow's chaos; the noise level is the spread between two
-    # equally valid Jacobi runs (tolerance 1e-6 and 1e-7). The multigrid front Z(T) = z / a must lie within
-    # that spread plus one particle spacing (Z resolution 1 / 10) of the Jacobi run at every frame.
-    kw = {"T_end": 2.0, "device": "cpu", "assets": str(Path(__file__).resolve().parent.parent / "assets")}
+    # The dam break at a/l0 = 10 to T = 2 with each preconditioner. Both CGs meet the same relative residual
+    # (1e-6), so the runs differ by a solve error of that size amplified by the flow; the noise level is the
+    # spread between two equally valid Jacobi runs (tolerance 1e-6 and 1e-7), max |dZ| = 7.7e-5 here. The
+    # multigrid front Z(T) = z / a is a sample of the same perturbation: it must lie within 4x that spread (one
+    # sample against another) plus 1e-4 (a floor, should the two Jacobi runs agree by chance) at every frame.
+    # Measured: 1.4e-5. Martin & Moyce (assets/) as a check that both are the validated run: front RMS < 0.5.
+    assets = str(Path(__file__).resolve().parent.parent / "assets")
+    kw = {"T_end": 2.0, "device": "cpu", "assets": assets}
     jacobi = validation.run_dam_break(10, **kw)
     tighter = validation.run_dam_break(10, params=MPSParams(cg_tolerance=1e-7), **kw)
     multigrid = validation.run_dam_break(10, params=MPSParams(pressure_preconditioner="multigrid"), **kw)
     noise = np.max(np.abs(tighter.Z - jacobi.Z))
     diff = np.max(np.abs(multigrid.Z - jacobi.Z))
-    assert diff <= noise + 0.1, f"multigrid front off the Jacobi one by {diff:.3g} (noise {noise:.3g} + 0.1)"
+    bound = 4.0 * noise + 1e-4
+    assert diff <= bound, f"multigrid front off the Jacobi one by {diff:.3g} > 4 x noise {noise:.3g} + 1e-4"
+    assert multigrid.front["rms"] < 0.5, multigrid.front
     assert multigrid.outside == 0 and multigrid.fluid_count[1] == multigrid.fluid_count[0]
+
+
+def dam_break_state(steps: int = 40, **changes) -> dict:
+    p = MPSParams(particle_spacing=0.146 / 10, pressure_preconditioner="multigrid", **changes)
+    solver = MPSSolver(build_scene("dam_break", p), p, device="cpu")
+    for _ in range(steps):
+        solver.step()
+    return solver.snapshot()
+
+
+def test_multigrid_runs_are_deterministic_on_the_cpu():
+    # On the CPU Warp runs a kernel's threads in order, so the atomic sums of the set-up and of the restriction
+    # (kernels.multigrid) add in a fixed order: two runs, and runs with and without the captured stage graphs and
+    # CG batches, are bit-identical. (On CUDA the atomics' order varies: equal to rounding only.)
+    a = dam_break_state()
+    b = dam_break_state()
+    c = dam_break_state(stage_graphs=False, cg_graph="none")
+    for key in ("positions", "velocities", "pressure", "number_density", "free_surface"):
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+        np.testing.assert_array_equal(a[key], c[key], err_msg=key)

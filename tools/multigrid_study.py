@@ -27,11 +27,17 @@ from warp_mps.bench import _options, _resolution_for
 STILL_WATER = {"tank_width": 1.0, "water_depth": 0.9, "tank_height": 1.0}
 
 
+def still_water_options(dim: int) -> dict:
+    return {**STILL_WATER, "depth": 1.0} if dim == 3 else STILL_WATER  # 3D: a cubic tank
+
+
 def still_water_spacing(count: int, base: MPSParams) -> float:
     """l0 giving about `count` particles (walls included) in the still-water tank, by two corrections."""
     l0 = 0.05
     for _ in range(3):
-        n = build_scene("still_water", base.replace(particle_spacing=l0), **STILL_WATER).particle_count
+        n = build_scene(
+            "still_water", base.replace(particle_spacing=l0), **still_water_options(base.dim)
+        ).particle_count
         l0 *= (n / count) ** (1.0 / base.dim)
         l0 = 1.0 / round(1.0 / l0)  # whole cells in the unit tank
     return l0
@@ -44,7 +50,7 @@ def prepared_solver(scene_name: str, count: int, dim: int, warmup_steps: int, pa
         scene = build_scene("dam_break", p, **_options(dim))
     else:
         p = base.replace(particle_spacing=still_water_spacing(count, base))
-        scene = build_scene("still_water", p, **STILL_WATER)
+        scene = build_scene("still_water", p, **still_water_options(dim))
     s = MPSSolver(scene, p.replace(pressure_preconditioner="multigrid"), device="cpu")
     multigrid = s.multigrid
     use(s, None)  # the state: Jacobi steps, no multigrid set-up
@@ -65,8 +71,7 @@ def prepared_solver(scene_name: str, count: int, dim: int, warmup_steps: int, pa
 
 
 def use(s: MPSSolver, preconditioner) -> None:
-    s.pcg.preconditioner = preconditioner
-    s.pcg._graphs.clear()  # the captured batches hold the previous preconditioner's launches
+    s.pcg.preconditioner = preconditioner  # the CG's captured batches are cached per preconditioner
 
 
 def solve(s: MPSSolver, warm: bool):
@@ -77,52 +82,68 @@ def solve(s: MPSSolver, warm: bool):
     return s._solve_pressure()
 
 
-def measure(s: MPSSolver, repeat: int) -> dict:
-    out = {}
+def measure(s: MPSSolver, repeat: int, preconditioners: dict) -> dict:
+    """Iterations and CPU / wall time per solve for each preconditioner, the repeats interleaved (J, M, J, M, ...)
+    so that both see the same load from the machine's other jobs."""
+    out = {name: {} for name in preconditioners}
     for warm in (True, False):
-        solve(s, warm)  # warm-up: compile, capture the batches
-        cpu, wall = [], []
-        for _ in range(repeat):
-            c0, w0 = time.process_time(), time.perf_counter()
-            result = solve(s, warm)
-            cpu.append(time.process_time() - c0)
-            wall.append(time.perf_counter() - w0)
         key = "warm" if warm else "zero"
-        out[key] = {
-            "iterations": result.iterations,
-            "relative_residual": result.relative_residual,
-            "converged": result.converged,
-            "cpu_s": float(np.median(cpu)),
-            "wall_s": float(np.median(wall)),
-        }
+        times = {name: ([], []) for name in preconditioners}
+        results = {}
+        for preconditioner in preconditioners.values():
+            use(s, preconditioner)
+            solve(s, warm)  # warm-up: compile, capture the batches
+        for _ in range(repeat):
+            for name, preconditioner in preconditioners.items():
+                use(s, preconditioner)
+                c0, w0 = time.process_time(), time.perf_counter()
+                results[name] = solve(s, warm)
+                times[name][0].append(time.process_time() - c0)
+                times[name][1].append(time.perf_counter() - w0)
+        for name, (cpu, wall) in times.items():
+            out[name][key] = {
+                "iterations": results[name].iterations,
+                "relative_residual": results[name].relative_residual,
+                "converged": results[name].converged,
+                "cpu_s": float(np.median(cpu)),
+                "cpu_min_s": float(np.min(cpu)),
+                "cpu_max_s": float(np.max(cpu)),
+                "wall_s": float(np.median(wall)),
+            }
     return out
+
+
+def setup_time(s: MPSSolver, repeat: int) -> float:
+    """Median CPU time [s] of the multigrid set-up (aggregation, Galerkin operators, coarsest factor; once a step)."""
+    times = []
+    for _ in range(repeat):
+        c0 = time.process_time()
+        s._setup_multigrid()
+        times.append(time.process_time() - c0)
+    return float(np.median(times))
 
 
 def study(args) -> dict:
     wp.config.log_level = wp.LOG_WARNING
     params = MPSParams()
-    report = {"date": time.strftime("%Y-%m-%d"), "warp_version": wp.__version__, "device": "cpu", "runs": []}
+    report = {
+        "date": time.strftime("%Y-%m-%d"),
+        "warp_version": wp.__version__,
+        "device": "cpu",
+        "dim": args.dim,
+        "runs": [],
+    }
     for scene_name in args.scenes:
         for count in args.counts:
             s = prepared_solver(scene_name, count, args.dim, args.warmup_steps, params)
-            use(s, None)
-            jacobi = measure(s, args.repeat)
-            use(s, s.multigrid)
-            multi = measure(s, args.repeat)
-            # the set-up (aggregation, Galerkin operators, coarsest factor), once per step
-            setup = []
-            for _ in range(args.repeat):
-                c0 = time.process_time()
-                s._setup_multigrid()
-                setup.append(time.process_time() - c0)
+            timed = measure(s, args.repeat, {"jacobi": None, "multigrid": s.multigrid})
             run = {
                 "scene": scene_name,
                 "particles": s.particle_count,
                 "unknowns": int(np.count_nonzero(s.multigrid.aggregate.numpy() >= 0)),
                 "levels": s.multigrid.describe(),
-                "jacobi": jacobi,
-                "multigrid": multi,
-                "multigrid_setup_cpu_s": float(np.median(setup)),
+                **timed,
+                "multigrid_setup_cpu_s": setup_time(s, args.repeat),
             }
             print(json.dumps(run), flush=True)
             report["runs"].append(run)
@@ -139,40 +160,29 @@ VARIANTS = [
     {"multigrid_jacobi_weight": 1.0},
     {"multigrid_sweeps": 2},
     {"multigrid_cell_ratio": 3.0},
-    {"coarsest_cells": 16},
-    {"coarsest_cells": 256},
+    {"multigrid_coarsest_cells": 16},
+    {"multigrid_coarsest_cells": 256},
 ]
 
 
 def variants(args) -> None:
-    """One-factor variations around the defaults (and COARSEST_CELLS) on the same systems: iterations and CPU ms."""
-    from warp_mps import multigrid as mg_module
-
+    """One-factor variations around the multigrid defaults on the same systems: iterations and CPU ms."""
     wp.config.log_level = wp.LOG_WARNING
     print("| scene | particles | variant | iterations (warm / x=0) | solve [ms CPU] | set-up [ms CPU] |")
     print("|---|---|---|---|---|---|")
-    default_coarsest = mg_module.COARSEST_CELLS
     for scene_name in args.scenes:
         for count in args.counts:
             s = prepared_solver(scene_name, count, args.dim, args.warmup_steps, MPSParams())
             for variant in VARIANTS:
-                changes = dict(variant)
-                mg_module.COARSEST_CELLS = changes.pop("coarsest_cells", default_coarsest)
-                s.multigrid = s.make_multigrid(s.params.replace(**changes), dtype=s.pcg.dtype)
-                mg_module.COARSEST_CELLS = default_coarsest
+                s.multigrid = s.make_multigrid(s.params.replace(**variant), dtype=s.pcg.dtype)
                 s._setup_multigrid()
-                use(s, s.multigrid)
-                r = measure(s, args.repeat)
-                setup = []
-                for _ in range(args.repeat):
-                    c0 = time.process_time()
-                    s._setup_multigrid()
-                    setup.append(time.process_time() - c0)
+                r = measure(s, args.repeat, {"multigrid": s.multigrid})["multigrid"]
+                setup = setup_time(s, args.repeat)
                 name = ", ".join(f"{k} = {v}" for k, v in variant.items()) or "defaults"
                 print(
                     f"| {scene_name.replace('_', ' ')} | {s.particle_count:,} | {name} "
                     f"| {r['warm']['iterations']} / {r['zero']['iterations']} | {r['warm']['cpu_s'] * 1e3:.1f} "
-                    f"| {np.median(setup) * 1e3:.1f} |",
+                    f"| {setup * 1e3:.1f} |",
                     flush=True,
                 )
 
@@ -199,7 +209,8 @@ def plot(report: dict, path: str) -> None:
             ax0.loglog(n, it, marker=marker, color=colour, label=label)
             ax1.loglog(n, t, marker=marker, color=colour, label=label)
     n_ref = np.array([report["runs"][0]["particles"], report["runs"][-1]["particles"]], float)
-    ax0.loglog(n_ref, 20 * np.sqrt(n_ref / n_ref[0]), "k:", label="~ N^0.5")
+    dim = report.get("dim", 2)
+    ax0.loglog(n_ref, 20 * (n_ref / n_ref[0]) ** (1.0 / dim), "k:", label=f"~ N^(1/{dim})")
     ax0.set_xlabel("particles N")
     ax0.set_ylabel("CG iterations to 1e-6 (warm start)")
     ax1.set_xlabel("particles N")
@@ -207,7 +218,7 @@ def plot(report: dict, path: str) -> None:
     for ax in (ax0, ax1):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(f"Pressure CG, Jacobi vs aggregation multigrid, CPU (1 thread), {report['date']}")
+    fig.suptitle(f"Pressure CG, Jacobi vs aggregation multigrid, {dim}D, CPU (1 thread), {report['date']}")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
 
@@ -216,7 +227,8 @@ def markdown(report: dict) -> str:
     """The table of docs/multigrid.md: iterations (warm start / from 0) and CPU ms per solve."""
     lines = [
         "| scene | particles | unknowns | Jacobi iterations (warm / x=0) | multigrid iterations (warm / x=0) "
-        "| Jacobi solve [ms CPU] | multigrid solve [ms CPU] | multigrid set-up [ms CPU] | speed-up (solve + set-up) "
+        "| Jacobi solve [ms CPU] (min-max) | multigrid solve [ms CPU] (min-max) | multigrid set-up [ms CPU] "
+        "| speed-up (solve + set-up) "
         "| cell levels |",
         "|---|---|---|---|---|---|---|---|---|---|",
     ]
@@ -224,7 +236,12 @@ def markdown(report: dict) -> str:
         j, m = r["jacobi"], r["multigrid"]
         total = m["warm"]["cpu_s"] + r["multigrid_setup_cpu_s"]
         its = " | ".join(f"{x['warm']['iterations']} / {x['zero']['iterations']}" for x in (j, m))
-        ms = f"{j['warm']['cpu_s'] * 1e3:.1f} | {m['warm']['cpu_s'] * 1e3:.1f} | {r['multigrid_setup_cpu_s'] * 1e3:.1f}"
+        ms = " | ".join(
+            f"{x['warm']['cpu_s'] * 1e3:.1f} ({x['warm'].get('cpu_min_s', np.nan) * 1e3:.1f}-"
+            f"{x['warm'].get('cpu_max_s', np.nan) * 1e3:.1f})"
+            for x in (j, m)
+        )
+        ms += f" | {r['multigrid_setup_cpu_s'] * 1e3:.1f}"
         levels = r["levels"].split(" (")[1].split(" cells")[0]
         lines.append(
             f"| {r['scene'].replace('_', ' ')} | {r['particles']:,} | {r['unknowns']:,} | {its} | {ms} "

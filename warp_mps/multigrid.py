@@ -2,7 +2,7 @@
 
 Levels (kernels.multigrid): the particle matrix of eq. 10; level 1 = the cells of side
 multigrid_cell_ratio l0 of a fixed grid over the scene's initial bounding box, each unknown row aggregated
-to the cell of r*_i; further levels merge 2 x 2 (x 2) cells until at most COARSEST_CELLS remain, solved
+to the cell of r*_i; further levels merge 2 x 2 (x 2) cells until at most multigrid_coarsest_cells remain, solved
 exactly (dense Cholesky). Galerkin coarse operators, rebuilt every step after the assembly (`setup`).
 
 `apply(r, z, status)` is one symmetric V-cycle z = M^-1 r: `multigrid_sweeps` damped-Jacobi sweeps
@@ -30,7 +30,7 @@ from . import kernels as K
 __all__ = ["MultigridPreconditioner", "COARSEST_CELLS"]
 
 COARSEST_CELLS = 64
-"""Coarsen until a level has at most this many cells; it is solved by a dense float64 Cholesky factor."""
+"""Default of level_shapes' `coarsest` (params.multigrid_coarsest_cells is the run's value)."""
 
 
 @dataclass
@@ -86,7 +86,7 @@ class MultigridPreconditioner:
         self.inv_cell = 1.0 / cell
         extent = np.asarray(upper, np.float64) - np.asarray(lower, np.float64)
         radius = params.radius_laplacian * params.particle_spacing
-        shapes = level_shapes(params.dim, extent, cell, radius, COARSEST_CELLS)  # the module's value at this call
+        shapes = level_shapes(params.dim, extent, cell, radius, params.multigrid_coarsest_cells)
         self.levels: list[Level] = []
         for dims, half in shapes:
             cells = dims[0] * dims[1] * dims[2]

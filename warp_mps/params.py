@@ -187,6 +187,9 @@ class MPSParams:
     multigrid_over_correction: float = 1.6
     """alpha: the coarse correction of each level is scaled by it (unsmoothed aggregation under-corrects smooth
     errors; Notay 2010's over-correction); 1 = the plain Galerkin correction."""
+    multigrid_coarsest_cells: int = 64
+    """Cells are merged 2 x 2 (x 2) until a level has at most this many; that level is solved exactly (dense
+    float64 Cholesky, one device thread: m^2 operations per CG iteration, m^3 / 6 per step)."""
 
     def __post_init__(self):
         if not isinstance(self.dim, int) or isinstance(self.dim, bool) or self.dim not in (2, 3):
@@ -242,6 +245,9 @@ class MPSParams:
         _check_range("multigrid_sweeps", self.multigrid_sweeps, 1, 8)
         _check_range("multigrid_jacobi_weight", self.multigrid_jacobi_weight, 0.0, 1.0, open_lo=True)
         _check_range("multigrid_over_correction", self.multigrid_over_correction, 0.5, 3.0)
+        if not isinstance(self.multigrid_coarsest_cells, int) or isinstance(self.multigrid_coarsest_cells, bool):
+            raise ParameterError(f"multigrid_coarsest_cells = {self.multigrid_coarsest_cells!r}: must be an integer")
+        _check_range("multigrid_coarsest_cells", self.multigrid_coarsest_cells, 1, 1024)
         # issue 7
         _check_range("thermal_conductivity", self.thermal_conductivity, 0.0, 1.0e4)
         _check_range("specific_heat", self.specific_heat, 0.0, 1.0e6, open_lo=True)
