@@ -22,6 +22,7 @@ from typing import Any
 
 import warp as wp
 
+from .constants import FLUID, WALL
 from .pressure import is_unknown
 
 wp.set_module_options({"enable_backward": False})
@@ -80,9 +81,12 @@ def assign_aggregates(
     """aggregate[i] = the level-1 cell holding r*_i for an unknown row of eq. 10, -1 for an identity row.
 
     Positions outside the grid are clamped to its border cells: clamping is monotone and 1-Lipschitz, so
-    two particles closer than r_e stay within the stencil's half-width, and A_1 = P^T A P still holds."""
+    two particles closer than r_e stay within the stencil's half-width, and A_1 = P^T A P still holds.
+    Only fluid and wall rows are aggregated: a parked slot (inflow, evaporation: kind INACTIVE) is an isolated
+    identity row of the assembly and must not add its 1 to the diagonal of the cell it is clamped into."""
     i = wp.tid()
-    if not is_unknown(kinds[i], free_surface[i]):
+    kind = kinds[i]
+    if not is_unknown(kind, free_surface[i]) or (kind != FLUID and kind != WALL):
         aggregate[i] = -1
         return
     q = (positions[i] - lower) * inv_cell

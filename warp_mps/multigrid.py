@@ -108,7 +108,7 @@ class MultigridPreconditioner:
         self._matrix = None
 
     def describe(self) -> str:
-        parts = [f"{'x'.join(str(d) for d in lv.dims[: 3 if lv.dims[2] > 1 else 2])}" for lv in self.levels]
+        parts = ["x".join(str(d) for d in lv.dims[: 3 if lv.half[2] > 0 else 2]) for lv in self.levels]  # 3D: 3
         return f"{len(self.levels)} cell levels ({' > '.join(parts)} cells), coarsest solved by dense Cholesky"
 
     # -- set-up ---------------------------------------------------------------------------------------
