@@ -4,6 +4,8 @@ For each particle count: build the dam break at the resolution that gives about 
 advance `--warmup-steps` steps at a fixed dt (the column starts to collapse, kernels compile), then time
 each stage `--repeat` times, synchronising the device around each call. Medians and spread (p10-p90),
 particle-steps per second for the whole step, neighbour interactions per second for the neighbour loops.
+Last, the same state with the multigrid-preconditioned CG (issue 5, docs/multigrid.md): its set-up, solve and
+whole step, and its iterations in the header.
 """
 
 from __future__ import annotations
