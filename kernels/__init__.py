@@ -67,6 +67,14 @@ from .pressure_options import (
     compute_number_density_and_rate,
     compute_particle_shift,
 )
+from .surface_tension import (
+    SurfaceTensionConstants,
+    add_laplace_pressure,
+    compute_interface_normal,
+    compute_turning_curvature,
+    flag_outermost,
+    impose_contact_angle,
+)
 from .thermal import (
     THERMAL_ADIABATIC,
     THERMAL_FIXED,
@@ -145,6 +153,13 @@ __all__ = [
     "update_running",
     "update_solution",
     "weight",
+    # issue 9 (engineer A): surface tension
+    "SurfaceTensionConstants",
+    "add_laplace_pressure",
+    "compute_interface_normal",
+    "compute_turning_curvature",
+    "flag_outermost",
+    "impose_contact_angle",
     # issue 5: multigrid preconditioner
     "assemble_coarse_operator",
     "assign_aggregates",
