@@ -19,11 +19,19 @@ parser.add_argument("--courant", type=float, default=0.1)
 parser.add_argument("--time-step-max", type=float, default=1e-3)
 parser.add_argument("--end-time", type=float, default=1.5)
 parser.add_argument("--device", default="cpu")
+parser.add_argument("--preconditioner", default="jacobi", choices=["jacobi", "multigrid"])
+parser.add_argument("--cg-tolerance", type=float, default=1e-6)
 args = parser.parse_args()
 wp.config.log_level = wp.LOG_WARNING
 
 depth = 0.2
-p = MPSParams(particle_spacing=depth / args.resolution, courant=args.courant, time_step_max=args.time_step_max)
+p = MPSParams(
+    particle_spacing=depth / args.resolution,
+    courant=args.courant,
+    time_step_max=args.time_step_max,
+    pressure_preconditioner=args.preconditioner,
+    cg_tolerance=args.cg_tolerance,
+)
 scene = build_scene("still_water", p, water_depth=depth, tank_width=depth, tank_height=1.25 * depth)
 solver = MPSSolver(scene, p, device=args.device)
 fluid = scene.kinds == 0
