@@ -97,6 +97,22 @@ def test_bad_input_is_refused_with_field_value_and_range(args, message, tmp_path
     assert message in proc.stderr, proc.stderr
 
 
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--set", "slope=0.2"], "--set slope: set by the sweep itself"),
+        (["--set", "particle_spacing=0.01"], "--set particle_spacing: set by the sweep itself"),
+        (["--set", "pressure_preconditioner=amg"], "pressure_preconditioner = 'amg': allowed values are jacobi"),
+        (["--set", "flat_length=-1"], "flat_length"),
+    ],
+)
+def test_sweep_set_is_checked_before_any_case_runs(args, message, tmp_path):
+    proc = run_cli("sweep", "wave_breaking", "--device", "cpu", "--out", str(tmp_path / "sw"), *args)
+    assert proc.returncode == 2, proc.stderr
+    assert message in proc.stderr, proc.stderr
+    assert not (tmp_path / "sw" / "breaking_modes.csv").exists()
+
+
 def test_set_options_are_typed_and_split():
     params, options = parse_set_options("dam_break", ["cg_max_iterations=50", "collision=false", "tank_width=1"])
     assert params == {"cg_max_iterations": 50, "collision": False}

@@ -3,7 +3,10 @@
 #   tests: the cuda variants of the tests of the kernels never run on a GPU (issues 7, 8, 9), then the 2D stage
 #          benchmark at 1e6 particles;
 #   bench: the 2D benchmark at 4e6 particles and the finer wave example (res 30), timed;
-#   waves: the breaking-mode sweep at h/l0 = SWEEP_RESOLUTION (30) with its cases side by side.
+#   waves: the breaking-mode sweep at h/l0 = SWEEP_RESOLUTION (30) with its cases side by side (SWEEP_SET: e.g.
+#          "--set pressure_preconditioner=multigrid");
+#   bench3d: the 3D benchmark at BENCH3 (1200000 asked: the bench's scaling lands at ~0.87x) particles, with the
+#          multigrid rows.
 # Each part under its own time limit; results in $OUT (8 files at most).
 set -uo pipefail
 source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
@@ -30,7 +33,10 @@ case "${PART:?PART = tests | bench | waves}" in
   waves)
     timeout "${SWEEP_TIMEOUT:-540}" python3 -m warp_mps sweep wave_breaking --device cuda:0 --jobs "${JOBS:-9}" \
       --slopes ${SLOPES:-0.05 0.1 0.3} --periods ${PERIODS:-0.8 1.2 1.6} --resolution "${SWEEP_RESOLUTION:-30}" \
-      --out "$OUT/sweep" --quiet 2> "$OUT/sweep.err" | tail -3
+      --out "$OUT/sweep" --quiet ${SWEEP_SET:-} 2> "$OUT/sweep.err" | tail -3
     echo "sweep rc=$?"; tail -3 "$OUT/sweep.err"
+    ;;
+  bench3d)
+    bench 3 "${BENCH3:-1200000}" 3d "${T_BENCH:-400}"
     ;;
 esac

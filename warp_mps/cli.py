@@ -244,6 +244,13 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--ramp-periods", type=float, default=1.0)
     sw.add_argument("--out", default="docs/breaking")
     sw.add_argument("--jobs", type=_positive_int, default=1, help="cases run side by side, each in its own process")
+    sw.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="MPSParams field or scene option for every case (not the swept ones), e.g. cg_tolerance=1e-5",
+    )
     sw.add_argument("--quiet", action="store_true")
     tr = sub.add_parser(
         "tradeoff",
@@ -288,6 +295,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "sweep":
             from .sweep import sweep
 
+            args.param_changes, args.scene_changes = parse_set_options("wave_breaking", args.set)
             return sweep(args)
         if args.command == "tradeoff":
             from .tradeoff import tradeoff

@@ -37,7 +37,23 @@ def predicted_type(xi: float, spilling_below: float = 0.5, plunging_to: float = 
     return "plunging" if xi <= plunging_to else "surging"
 
 
-def run_case(slope, period, *, height, depth, resolution, device=None, ramp_periods=1.0, frame_dt=0.02):
+SWEPT = ("slope", "wave_period", "wave_height", "water_depth", "ramp_periods")
+"""Scene options the sweep sets itself (refused in --set)."""
+
+
+def run_case(
+    slope,
+    period,
+    *,
+    height,
+    depth,
+    resolution,
+    device=None,
+    ramp_periods=1.0,
+    frame_dt=0.02,
+    param_changes=None,
+    scene_changes=None,
+):
     import warp as wp
 
     from .breaking import classify_breaking
@@ -46,10 +62,11 @@ def run_case(slope, period, *, height, depth, resolution, device=None, ramp_peri
     from .scenes import build_scene
     from .solver import MPSSolver
 
-    p = MPSParams(particle_spacing=depth / resolution)
+    p = MPSParams(particle_spacing=depth / resolution, **(param_changes or {}))
     scene = build_scene(
         "wave_breaking",
         p,
+        **(scene_changes or {}),
         slope=slope,
         wave_period=period,
         wave_height=height,
@@ -180,12 +197,25 @@ def sweep(args) -> int:
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    from .params import MPSParams, ParameterError
+
+    scene_changes = getattr(args, "scene_changes", {}) or {}
+    param_changes = getattr(args, "param_changes", {}) or {}
+    swept = sorted((set(scene_changes) & set(SWEPT)) | ({"particle_spacing"} & set(param_changes)))
+    if swept:
+        raise ParameterError(
+            f"--set {', '.join(swept)}: set by the sweep itself (--slopes, --periods, --wave-height, --water-depth, "
+            "--ramp-periods, --resolution)"
+        )
+    MPSParams(particle_spacing=args.water_depth / args.resolution, **param_changes)  # refuse bad values up front
     kw = {
         "height": args.wave_height,
         "depth": args.water_depth,
         "resolution": args.resolution,
         "device": args.device,
         "ramp_periods": args.ramp_periods,
+        "param_changes": param_changes,
+        "scene_changes": scene_changes,
     }
     jobs = [(s, t, kw) for s in args.slopes for t in args.periods]
     rows = []
