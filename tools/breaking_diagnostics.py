@@ -16,6 +16,7 @@ import warp as wp
 from warp_mps import MPSParams, MPSSolver, build_scene
 from warp_mps.analysis import main_body
 from warp_mps.breaking import bed_height
+from warp_mps.cli import parse_set_options
 from warp_mps.run import simulate
 
 parser = argparse.ArgumentParser()
@@ -25,10 +26,12 @@ parser.add_argument("--wave-height", type=float, default=0.05)
 parser.add_argument("--depth", type=float, default=0.15)
 parser.add_argument("--resolution", type=int, default=15)
 parser.add_argument("--device", default="cpu")
+parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field")
 args = parser.parse_args()
 wp.config.log_level = wp.LOG_WARNING
 
-p = MPSParams(particle_spacing=args.depth / args.resolution)
+changes, _ = parse_set_options("wave_breaking", args.set)
+p = MPSParams(particle_spacing=args.depth / args.resolution, **changes)
 scene = build_scene(
     "wave_breaking", p, slope=args.slope, wave_period=args.period, wave_height=args.wave_height, water_depth=args.depth
 )
