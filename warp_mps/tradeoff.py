@@ -5,7 +5,7 @@ Every run is a pair at one particle spacing l0 = a / (a/l0): the Koshizuka & Oka
 tank 0.2 m deep at the same l0 (warp_mps.validation.run_still_water: bottom-pressure error |p_b / rho g h - 1|,
 particle-level scatter, volume drift |mean interior n / n0 - 1|). Knobs, each varied about the baseline
 (a/l0 = 20, the default parameters) with the others held: resolution a/l0, CG tolerance, Courant number,
-CG precision, r_e set (preset); `--grid` picks which.
+CG precision, r_e set (preset), the CG's preconditioner (Jacobi or multigrid); `--grid` picks which.
 """
 
 from __future__ import annotations
@@ -30,6 +30,11 @@ GRIDS: dict[str, list[tuple[str, int, dict]]] = {
     + [("a/l0 = 40, courant = 0.2", 40, {"courant": 0.2})],
     "precision": [("cg_precision = float64", 20, {"cg_precision": "float64"})],
     "radii": [("preset textbook (r_e 2.1/2.1/3.1, compressibility)", 20, {"preset": "textbook"})],
+    "preconditioner": [
+        ("pressure_preconditioner = multigrid", 20, {"pressure_preconditioner": "multigrid"}),
+        ("a/l0 = 40, multigrid", 40, {"pressure_preconditioner": "multigrid"}),
+        ("a/l0 = 40", 40, {}),
+    ],
 }
 
 
