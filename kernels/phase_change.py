@@ -31,6 +31,7 @@ class PhaseChangeConstants:
     park_origin: wp.vec3  # where slot 0 parks [m] (kernels.inflow.parked_position)
     park_pitch: float  # [m], more than the search radius
     masked: int  # 1: only rows with interface[i] != 0 are interfaces (bubbles' surfaces, not the open surface)
+    release_time: float  # tau [s]: the excess over T_sat goes at the fraction min(1, dt / tau) per step; 0: all at once
 
 
 @wp.kernel
@@ -38,6 +39,7 @@ def absorb_interface_heat(
     c: PhaseChangeConstants,
     free_surface: wp.array[wp.uint8],
     interface: wp.array[wp.uint8],
+    time_step: wp.array[float],
     kinds: wp.array[wp.int8],
     temperature: wp.array[float],
     compensation: wp.array[float],
@@ -49,6 +51,7 @@ def absorb_interface_heat(
 ):
     """Interface rule of the module docstring for fluid particle i on the free surface (eq. 11 flag):
     E_i += rho_l C_p V_i (T_i - T_sat), T_i = T_sat; E_i >= rho_l h_fg V_i: evaporated (parked, kind INACTIVE).
+    With c.release_time = tau > 0 only the fraction min(1, dt / tau) of the excess (time_step[0] = dt) goes per step.
 
     absorbed[i]: the heat [J] particle i took this step (< 0: condensation), 0 off the interface; the host
     turns it into vapour mass (absorbed / h_fg) of the bubble the particle borders. evaporated[i] = 1 where
@@ -61,10 +64,19 @@ def absorb_interface_heat(
         return
     if c.masked != 0 and interface[i] == wp.uint8(0):
         return
-    q = c.heat_capacity * (temperature[i] - c.saturation_temperature)
+    # release_time > 0 (issue 9, engineer C): the excess leaves at the rate of conduction across the half spacing
+    # to the interface, rho C_p V (T_i - T_sat) / tau, instead of all at once
+    f = float(1.0)
+    if c.release_time > 0.0:
+        f = wp.min(1.0, time_step[0] / c.release_time)
+    excess = (temperature[i] - c.saturation_temperature) * f
+    q = c.heat_capacity * excess
     e = latent[i] + q
     absorbed[i] = q
-    temperature[i] = c.saturation_temperature
+    if f >= 1.0:
+        temperature[i] = c.saturation_temperature
+    else:
+        temperature[i] = temperature[i] - excess
     compensation[i] = 0.0
     if e >= c.latent_capacity:
         e = e - c.latent_capacity

@@ -156,6 +156,7 @@ def impose_contact_angle(
     free_surface: wp.array[wp.uint8],
     outermost: wp.array[wp.uint8],
     guess_normals: wp.array[wp.vec3],
+    contact_walls: wp.array[wp.uint8],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
     normals: wp.array[wp.vec3],
@@ -164,7 +165,8 @@ def impose_contact_angle(
     """normals = guess_normals, except at surface particles (eq. 11 flags or outermost) within contact_band of a
     wall surface, which take n_w cos(theta) + t_w sin(theta) (module docstring) and contact = 1. The wall normal
     is the direction from the wall and dummy neighbours to i, the height the distance to the nearest wall
-    particle along it less wall_offset."""
+    particle along it less wall_offset. Only walls with contact_walls[j] != 0 count (Scene.contact_walls: e.g. the
+    heated bottom of a boiling pool, not its side walls)."""
     i = wp.tid()
     n = guess_normals[i]
     normals[i] = n
@@ -177,7 +179,7 @@ def impose_contact_angle(
     gw = wp.vec3(0.0)
     for k in range(neighbor_counts[i]):
         j = neighbors[k, i]
-        if kinds[j] == WALL or kinds[j] == DUMMY:
+        if (kinds[j] == WALL or kinds[j] == DUMMY) and contact_walls[j] != wp.uint8(0):
             d = xi - positions[j]
             r = wp.length(d)
             w = fit_weight(r, c.radius)
@@ -189,7 +191,7 @@ def impose_contact_angle(
     h = float(1.0e30)
     for k in range(neighbor_counts[i]):
         j = neighbors[k, i]
-        if kinds[j] == WALL:
+        if kinds[j] == WALL and contact_walls[j] != wp.uint8(0):
             h = wp.min(h, wp.dot(xi - positions[j], nw) - c.wall_offset)
     if h >= c.contact_band:
         return

@@ -19,7 +19,16 @@ import numpy as np
 
 from .params import MPSParams, ParameterError, _check_range
 
-__all__ = ["NucleateBoilingOptions", "boiling_params", "nucleate_boiling"]
+__all__ = [
+    "NucleateBoilingOptions",
+    "boiling_params",
+    "scene_params",
+    "nucleate_boiling",
+    "initial_temperature",
+    "vapour_temperature",
+    "waiting_time",
+    "fritz_departure_diameter",
+]
 
 
 def boiling_params(spacing: float = 1.0e-4, **changes) -> MPSParams:
@@ -36,6 +45,37 @@ def boiling_params(spacing: float = 1.0e-4, **changes) -> MPSParams:
     return MPSParams(**{**base, **changes})
 
 
+RELEASE_TIME_RATIO = 0.5
+"""interface_release_time of the scene = RELEASE_TIME_RATIO l0^2 / alpha: conduction across the half spacing from an
+interface particle's centre to the interface (MPSParams.interface_release_time)."""
+
+VISCOSITY_FACTOR = 30.0
+"""The scene's liquid viscosity / water's (2.94e-7 m^2/s at 100 C): engineer A's drop breaks up at water's own
+(Oh = 0.0012 at R = 1 mm) and holds at Oh >= 0.012 (docs/boiling.md)."""
+
+
+def scene_params(
+    spacing: float = 1.0e-4,
+    *,
+    viscosity_factor: float = VISCOSITY_FACTOR,
+    release_time_ratio: float = RELEASE_TIME_RATIO,
+    **changes,
+) -> MPSParams:
+    """boiling_params with what the nucleate boiling scene runs with (engineer C, docs/boiling.md): surface tension
+    0.0589 N/m, contact angle 45 deg, negative gauge pressures kept (a bubble's concave surface), the liquid viscosity
+    raised viscosity_factor times, and interface_release_time = release_time_ratio l0^2 / alpha (0: B's rule)."""
+    base = boiling_params(spacing)
+    alpha = base.thermal_conductivity / (base.density * base.specific_heat)
+    c = dict(
+        surface_tension=0.0589,
+        contact_angle=45.0,
+        clamp_negative_pressure=False,
+        kinematic_viscosity=viscosity_factor * base.kinematic_viscosity,
+        interface_release_time=release_time_ratio * spacing**2 / alpha,
+    )
+    return boiling_params(spacing, **{**c, **changes})
+
+
 @dataclass(frozen=True, kw_only=True)
 class NucleateBoilingOptions:
     """A 2D pool on a heated wall with one bubble at its centre [m, K, s, degrees]."""
@@ -48,12 +88,16 @@ class NucleateBoilingOptions:
     """T_b: the liquid beyond the boundary layer (96 C)."""
     wall_temperature: float = 383.15
     """T_w: the bottom wall, held (110 C)."""
-    waiting_time: float = 0.05
-    """t_w: pure conduction from the wall before the bubble appears."""
+    waiting_time: float | None = None
+    """t_w: pure conduction from the wall before the bubble appears; None: the nucleation criterion of Han & Griffith
+    1965 (`waiting_time`: the bubble's top reaches the vapour temperature), 0.71 s at 110 C."""
     bubble_radius: float = 3.0e-4
     """R_0 of the bubble placed on the wall."""
     contact_angle: float = 45.0
     """theta, in the liquid: the bubble's centre lies R_0 cos(theta) above the wall."""
+    interface_blend: float = 3.0
+    """Width / l0 over which the liquid next to the bubble goes from T_sat (the first ring, within l0 of the
+    interface) to the conduction profile (`initial_temperature`); 0: the profile up to the interface."""
 
     def validate(self, params: MPSParams) -> None:
         l0 = params.particle_spacing
@@ -65,7 +109,9 @@ class NucleateBoilingOptions:
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: must be >= 10 particle spacings")
         _check_range("bulk_temperature", self.bulk_temperature, 0.0, 1.0e4, open_lo=True)
         _check_range("wall_temperature", self.wall_temperature, 0.0, 1.0e4, open_lo=True)
-        _check_range("waiting_time", self.waiting_time, 0.0, 1.0e3)
+        if self.waiting_time is not None:
+            _check_range("waiting_time", self.waiting_time, 0.0, 1.0e3)
+        _check_range("interface_blend", self.interface_blend, 0.0, 100.0)
         _check_range("contact_angle", self.contact_angle, 0.0, 180.0, open_lo=True)
         _check_range("bubble_radius", self.bubble_radius, 0.0, 1.0, open_lo=True)
         if self.bubble_radius < 2.5 * l0:
@@ -78,11 +124,91 @@ class NucleateBoilingOptions:
             )
 
 
+def vapour_temperature(params: MPSParams, radius: float) -> float:
+    """T_v [K]: saturation temperature of the vapour in a bubble of `radius` [m], above T_sat by its capillary
+    pressure (Clausius-Clapeyron, dT = T_sat dp / (rho_v h_fg), rho_v = p_0 / (R_v T_sat); dp = (d - 1) sigma / R,
+    the scene's own jump: sigma / R in 2D). 110 C wall, R = 0.3 mm, sigma = 0.0589 N/m: T_sat + 0.055 K."""
+    t_sat = params.saturation_temperature
+    rho_v = params.ambient_pressure / (params.vapour_gas_constant * t_sat)
+    jump = (params.dim - 1) * params.surface_tension / radius
+    return t_sat * (1.0 + jump / (rho_v * params.latent_heat))
+
+
+def waiting_time(params: MPSParams, options: NucleateBoilingOptions) -> float:
+    """t_w [s]: the conduction time after which the liquid at the top of the bubble to be placed reaches the
+    vapour temperature T_v (the nucleation criterion of Han & Griffith 1965, Part I: a bubble grows once the liquid at
+    its top is at T_v; they take the layer linear, delta = sqrt(pi alpha t), and the top at 3/2 r_c).
+
+    Here with the scene's own profile T = T_b + (T_w - T_b) erfc(y / (2 sqrt(alpha t))) and the top of the placed
+    bubble, y_top = R_0 (1 + cos theta): erfc(y_top / (2 sqrt(alpha t_w))) = (T_v - T_b) / (T_w - T_b).
+    Water, R_0 = 0.3 mm, 45 deg, T_b = 96 C: 1.15 / 0.71 / 0.54 s at T_w = 106 / 110 / 114 C (Han & Griffith's
+    linear-layer form with r_c = R_0 gives 1.11 / 0.77 / 0.64 s)."""
+    from scipy.special import erfcinv
+
+    from .thermal import thermal_diffusivity
+
+    o = options
+    t_v = vapour_temperature(params, o.bubble_radius)
+    if o.wall_temperature <= t_v:
+        raise ParameterError(
+            f"wall_temperature = {o.wall_temperature!r}: must exceed the vapour temperature {t_v:.4f} K for a waiting "
+            "time (Han & Griffith's criterion), or give waiting_time"
+        )
+    if o.bulk_temperature >= t_v:
+        return 0.0  # the whole pool is at or above T_v: no waiting
+    y_top = o.bubble_radius * (1.0 + math.cos(math.radians(o.contact_angle)))
+    eta = float(erfcinv((t_v - o.bulk_temperature) / (o.wall_temperature - o.bulk_temperature)))
+    return (y_top / (2.0 * eta)) ** 2 / thermal_diffusivity(params)
+
+
+def initial_temperature(
+    y, distance, params: MPSParams, options: NucleateBoilingOptions, *, waiting: float
+) -> np.ndarray:
+    """Liquid temperature [K] at height y [m] above the wall and `distance` [m] from the bubble's interface.
+
+    Away from the bubble the conduction solution of the waiting period (a half space at rest whose surface was
+    raised to T_w; Carslaw & Jaeger 1959, 2.4), T_c = T_b + (T_w - T_b) erfc(y / (2 sqrt(alpha t_w))). The interface
+    is at T_sat (the phase-change rule holds its rows there), so the first ring (distance < l0) starts at T_sat and
+    T = T_sat + (T_c - T_sat) s, s a smoothstep from distance l0 to l0 + interface_blend l0: a jump there would be
+    taken up as latent heat at the first step (engineer B measured ~2 J/m dumped against the 0.3 mm bubble's
+    0.37 J/m of latent heat: condensed shut).
+    """
+    from scipy.special import erfc
+
+    from .thermal import thermal_diffusivity
+
+    o = options
+    y = np.maximum(np.asarray(y, dtype=np.float64), 0.0)
+    if waiting > 0.0:
+        layer = 2.0 * math.sqrt(thermal_diffusivity(params) * waiting)
+        t = o.bulk_temperature + (o.wall_temperature - o.bulk_temperature) * erfc(y / layer)
+    else:
+        t = np.full(y.shape, o.bulk_temperature)
+    l0 = params.particle_spacing
+    d = np.asarray(distance, dtype=np.float64)
+    if o.interface_blend > 0.0:
+        s = np.clip((d - l0) / (o.interface_blend * l0), 0.0, 1.0)
+        s = s * s * (3.0 - 2.0 * s)
+    else:
+        s = (d >= 0.0).astype(np.float64)
+    return params.saturation_temperature + (t - params.saturation_temperature) * s
+
+
+def fritz_departure_diameter(params: MPSParams, contact_angle: float) -> float:
+    """D_d = 0.0208 theta sqrt(sigma / (g (rho_l - rho_v))) [m], theta in degrees (Fritz 1935), rho_v of the ideal
+    vapour at p_0 and T_sat. Water at 1 atm, 45 deg: D_d = 2.34 mm, a departure radius of 1.17 mm."""
+    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    return 0.0208 * contact_angle * math.sqrt(params.surface_tension / (params.gravity * (params.density - rho_v)))
+
+
 def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
     """Pool of depth h on a wall at T_w, boundary layer after t_w of conduction, a bubble of R_0 on the wall at the
-    centre; physics gravity, viscosity, temperature, phase_change (bubbles' surfaces only), bubbles.
+    centre; physics gravity, viscosity, temperature, phase_change (bubbles' surfaces only), bubbles. The contact
+    angle (params.contact_angle, with surface tension on) acts at the heated bottom wall only (Scene.contact_walls):
+    the side walls keep the measured normal.
 
-    scene.info: "boundary_layer" (2 sqrt(alpha t_w) [m]), "bubble_centre", "surface_level", plus the still tank's.
+    scene.info: "boundary_layer" (2 sqrt(alpha t_w) [m]), "waiting_time" [s], "bubble_centre", "surface_level",
+    plus the still tank's.
     """
     from .bubbles import with_bubbles
     from .phase_change import PhaseChange
@@ -98,31 +224,32 @@ def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
         tank_width=o.tank_width,
         tank_height=o.water_depth + 10 * params.particle_spacing,
     )
+    waiting = waiting_time(params, o) if o.waiting_time is None else o.waiting_time
     alpha = thermal_diffusivity(params)
-    y = tank.positions[:, 1].astype(np.float64)
-    from scipy.special import erfc
-
-    layer = 2.0 * math.sqrt(alpha * o.waiting_time) if o.waiting_time > 0 else 0.0
+    layer = 2.0 * math.sqrt(alpha * waiting) if waiting > 0 else 0.0
+    centre = (0.5 * o.tank_width, o.bubble_radius * math.cos(math.radians(o.contact_angle)))
+    x = tank.positions[:, :2].astype(np.float64)
     fluid = tank.kinds == FLUID
     t = np.full(tank.particle_count, o.bulk_temperature, np.float64)
-    if layer > 0:
-        rise = (o.wall_temperature - o.bulk_temperature) * erfc(np.maximum(y[fluid], 0.0) / layer)
-        t[fluid] = o.bulk_temperature + rise
-    bottom = ~fluid & (y < 0.0)
+    distance = np.hypot(x[:, 0] - centre[0], x[:, 1] - centre[1]) - o.bubble_radius
+    t[fluid] = initial_temperature(x[fluid, 1], distance[fluid], params, o, waiting=waiting)
+    bottom = ~fluid & (x[:, 1] < 0.0)
     t[bottom] = o.wall_temperature
     conditions = np.where(fluid, THERMAL_CONDITIONS["free"], THERMAL_CONDITIONS["adiabatic"]).astype(np.int8)
     conditions[bottom] = THERMAL_CONDITIONS["fixed"]
+    # the contact angle at the heated wall only: the wall and dummy particles below the pool, not the side walls
+    inner = (x[:, 0] > 0.0) & (x[:, 0] < o.tank_width)
     tank = dataclasses.replace(
         tank,
         physics=tank.physics | {"temperature", "phase_change"},
         temperature=t.astype(np.float32),
         thermal_conditions=conditions,
         phase_change=PhaseChange(open_surface=False),
+        contact_walls=bottom & inner,
     )
-    centre = (0.5 * o.tank_width, o.bubble_radius * math.cos(math.radians(o.contact_angle)))
     level = float(tank.info["water_depth"])
     scene = with_bubbles(tank, params, [(centre, o.bubble_radius)], surface_level=level)
     scene.name = "nucleate_boiling"
     scene.options = o
-    scene.info = {**scene.info, "boundary_layer": layer, "bubble_centre": centre}
+    scene.info = {**scene.info, "boundary_layer": layer, "waiting_time": waiting, "bubble_centre": centre}
     return scene

@@ -397,6 +397,8 @@ def with_bubbles(scene, params: MPSParams, bubbles, *, surface_level: float | No
         extra["thermal_conditions"] = np.asarray(scene.thermal_conditions)[keep]
     if scene.wall_depth is not None:
         extra["wall_depth"] = scene.wall_depth[keep]
+    if scene.contact_walls is not None:
+        extra["contact_walls"] = np.asarray(scene.contact_walls)[keep]
     if scene.moving_indices is not None:
         raise ParameterError("with_bubbles: scenes with moving walls are not supported")
     return dataclasses.replace(

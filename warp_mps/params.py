@@ -212,6 +212,13 @@ class MPSParams:
     """K [Pa]: bulk modulus the bubbles' breathing sees, p_b = p_h + K (V_eq - V_b) / V_eq, V_eq = m_v R_v T_sat / p_h,
     p_h the hydrostatic pressure at the bubble's centroid (warp_mps.bubbles). The vapour's own, p_b ~ 1e5 Pa, makes
     an explicitly coupled breathing mode too stiff for the step; the equilibrium volume is the ideal gas's."""
+    # -- issue 9 (engineer C): the nucleate boiling scene (warp_mps.boiling, docs/boiling.md). Read only with
+    # 'phase_change'; the default (0) is engineer B's interface rule.
+    interface_release_time: float = 0.0
+    """tau [s]: an interface particle gives up its excess over T_sat as latent heat at the rate rho C_p l0^d
+    (T_i - T_sat) / tau, i.e. a fraction min(1, dt / tau) per step (kernels.phase_change); 0 = all at once, the
+    particle held at T_sat (engineer B's rule). tau = l0^2 / (2 alpha) is the conduction across the half spacing
+    between a particle's centre and the interface (flux 2 k (T_i - T_sat) / l0 per interface length l0)."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -300,6 +307,8 @@ class MPSParams:
         _check_range("bubble_cover_radius", self.bubble_cover_radius, 0.71, 1.5)
         _check_range("bubble_minimum_area", self.bubble_minimum_area, 0.0, 1.0e6)
         _check_range("bubble_stiffness", self.bubble_stiffness, 0.0, 1.0e9, open_lo=True)
+        # issue 9 (engineer C)
+        _check_range("interface_release_time", self.interface_release_time, 0.0, 1.0e3)
         # issue 5: multigrid preconditioner
         if self.pressure_preconditioner not in PRESSURE_PRECONDITIONERS:
             raise ParameterError(

@@ -83,6 +83,7 @@ class PhaseChangeStage:
         c.park_pitch = pitch
         spec = scene.phase_change
         c.masked = int(spec is not None and not spec.open_surface)
+        c.release_time = params.interface_release_time  # issue 9 (engineer C); 0: all at once
         if c.masked and "bubbles" not in scene.physics:
             raise ParameterError("PhaseChange(open_surface=False) needs physics 'bubbles' (their surfaces)")
         self.constants = c
@@ -108,7 +109,7 @@ class PhaseChangeStage:
         wp.launch(
             K.absorb_interface_heat,
             dim=solver.particle_count,
-            inputs=[self.constants, solver.free_surface, self.interface],
+            inputs=[self.constants, solver.free_surface, self.interface, solver._time_step],
             outputs=[
                 solver.kinds,
                 th.temperature,

@@ -64,6 +64,10 @@ class Scene:
     the defaults."""
     bubbles: Any = None
     """Initial vapour bubbles (warp_mps.bubbles.BubbleSpec list) for physics 'bubbles'; None: none at the start."""
+    # issue 9 (engineer C): where the contact angle acts
+    contact_walls: np.ndarray | None = None
+    """(N,) bool: the wall and dummy particles at which params.contact_angle is imposed (surface tension on); None:
+    every wall (e.g. nucleate_boiling: the heated bottom only)."""
 
     @property
     def particle_count(self) -> int:

@@ -20,7 +20,7 @@ import warp as wp
 from . import kernels as K
 from .kernels import surface_tension as KS
 
-__all__ = ["SurfaceTensionStage", "surface_tension_constants", "interface_curvature"]
+__all__ = ["SurfaceTensionStage", "surface_tension_constants", "interface_curvature", "contact_wall_mask"]
 
 
 def surface_tension_constants(params) -> KS.SurfaceTensionConstants:
@@ -55,6 +55,8 @@ class SurfaceTensionStage:
         self.contact = wp.zeros(n, dtype=wp.uint8, device=d)
         """1 where the contact-angle normal was imposed."""
         self.fitted = wp.zeros(n, dtype=wp.uint8, device=d)
+        self.contact_walls = contact_wall_mask(solver.scene, n, device=d)
+        """1 at the walls where the contact angle acts (Scene.contact_walls; every wall when None)."""
         self.surface_pressure = solver.add_surface_pressure_source(self.fill, graph_safe=True)
 
     def detect_interface(self) -> None:
@@ -90,6 +92,7 @@ class SurfaceTensionStage:
             self.curvature,
             self.fitted,
             device=s.device,
+            contact_walls=self.contact_walls,
         )
         wp.launch(
             KS.add_laplace_pressure,
@@ -149,13 +152,17 @@ def launch_curvature(
     curvature,
     fitted,
     device,
+    contact_walls=None,
 ) -> None:
-    """The contact-angle normals near walls, then the turning-angle curvature (kernels.surface_tension)."""
+    """The contact-angle normals near walls (contact_walls: (N,) uint8 device array, 1 at the walls that carry the
+    angle; None: every wall), then the turning-angle curvature (kernels.surface_tension)."""
     n = len(kinds)
+    if contact_walls is None:
+        contact_walls = wp.ones(n, dtype=wp.uint8, device=device)
     wp.launch(
         KS.impose_contact_angle,
         dim=n,
-        inputs=[c, positions, kinds, free_surface, outermost, guess_normals, neighbors, counts],
+        inputs=[c, positions, kinds, free_surface, outermost, guess_normals, contact_walls, neighbors, counts],
         outputs=[normals, contact],
         device=device,
     )
@@ -166,6 +173,18 @@ def launch_curvature(
         outputs=[curvature, fitted],
         device=device,
     )
+
+
+def contact_wall_mask(scene, count: int, *, device) -> wp.array:
+    """(count,) uint8 device array: 1 at the walls of Scene.contact_walls (all particles when None); slots beyond the
+    scene's particles (inflow capacity) 0."""
+    mask = np.zeros(count, np.uint8)
+    walls = getattr(scene, "contact_walls", None)
+    if walls is None:
+        mask[:] = 1
+    else:
+        mask[: scene.particle_count] = np.asarray(walls, dtype=bool)
+    return wp.array(mask, dtype=wp.uint8, device=device)
 
 
 def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, device: str | None = None) -> dict:

@@ -1,0 +1,166 @@
+"""Issue 9, items 6-7 (engineer C): the nucleate boiling scene's initial state, Fritz's departure diameter, the
+bubble's radius from its void volume, the contact angle at the heated wall only, and the heat balance of a short run
+(docs/boiling.md, "The nucleate boiling scene (engineer C)")."""
+
+import math
+
+import numpy as np
+import pytest
+import warp as wp
+
+from warp_mps import MPSSolver, build_scene
+from warp_mps.boiling import (
+    NucleateBoilingOptions,
+    fritz_departure_diameter,
+    scene_params,
+    vapour_temperature,
+    waiting_time,
+)
+from warp_mps.boiling_analysis import departure, equivalent_radius, run_boiling
+from warp_mps.bubbles import find_voids
+
+wp.config.log_level = wp.LOG_WARNING
+
+SIGMA = 0.0589  # water at 100 C [N/m]
+
+
+def _params(**changes):
+    return scene_params(**changes)  # surface tension 0.0589 N/m, 45 deg, viscosity x 30, interface release time
+
+
+def test_initial_temperature_is_t_sat_at_the_interface_and_the_conduction_profile_away_from_it():
+    # Away from the bubble: a half space at rest whose surface was raised to T_w at t = 0 (Carslaw & Jaeger 1959, 2.4),
+    # T = T_b + (T_w - T_b) erfc(y / (2 sqrt(alpha t_w))), t_w from Han & Griffith's criterion; the first liquid ring
+    # (within l0 of the interface) at T_sat; between, values between the two (the smoothstep blend).
+    from scipy.special import erfc
+
+    p = _params()
+    scene = build_scene("nucleate_boiling", p)
+    o = scene.options
+    t_w = scene.info["waiting_time"]
+    alpha = p.thermal_conductivity / (p.density * p.specific_heat)
+    fluid = scene.kinds == 0
+    x = scene.positions[fluid, :2].astype(np.float64)
+    temp = scene.temperature[fluid].astype(np.float64)
+    cx, cy = scene.info["bubble_centre"]
+    d = np.hypot(x[:, 0] - cx, x[:, 1] - cy) - o.bubble_radius
+    l0 = p.particle_spacing
+    profile = o.bulk_temperature + (o.wall_temperature - o.bulk_temperature) * erfc(
+        x[:, 1] / (2 * math.sqrt(alpha * t_w))
+    )
+    far = d >= (1.0 + o.interface_blend) * l0
+    ring = d < l0
+    assert ring.sum() >= 10 and far.sum() > 0.9 * fluid.sum()
+    np.testing.assert_allclose(temp[far], profile[far], atol=1e-4)  # float32 storage of ~373 K: ulp 3e-5 K
+    np.testing.assert_allclose(temp[ring], p.saturation_temperature, atol=1e-4)
+    mid = ~far & ~ring
+    lo, hi = np.minimum(profile[mid], p.saturation_temperature), np.maximum(profile[mid], p.saturation_temperature)
+    assert np.all((temp[mid] >= lo - 1e-4) & (temp[mid] <= hi + 1e-4))
+    # the criterion: the conduction profile at the placed bubble's top, y = R_0 (1 + cos 45), is the vapour's T_v
+    y_top = o.bubble_radius * (1.0 + math.cos(math.radians(o.contact_angle)))
+    t_top = o.bulk_temperature + (o.wall_temperature - o.bulk_temperature) * erfc(y_top / (2 * math.sqrt(alpha * t_w)))
+    assert abs(t_top - vapour_temperature(p, o.bubble_radius)) < 1e-9
+    # T_v: Clausius-Clapeyron with the 2D Laplace jump sigma / R, rho_v = p_0 / (R_v T_sat) = 0.588 kg/m^3
+    rho_v = 101325.0 / (461.5 * 373.15)
+    assert abs(vapour_temperature(p, 3e-4) - 373.15 * (1 + SIGMA / 3e-4 / (rho_v * 2.257e6))) < 1e-9
+    # hotter wall, shorter wait (the layer need not reach as far): 106 / 110 / 114 C
+    waits = [waiting_time(p, NucleateBoilingOptions(wall_temperature=273.15 + tw)) for tw in (106.0, 110.0, 114.0)]
+    assert waits[0] > waits[1] > waits[2] > 0.0
+    # a wall below T_v: no waiting time, refused
+    from warp_mps import ParameterError
+
+    with pytest.raises(ParameterError, match="wall_temperature"):
+        waiting_time(p, NucleateBoilingOptions(wall_temperature=373.15))
+
+
+def test_fritz_departure_diameter():
+    # Fritz 1935: D_d = 0.0208 theta sqrt(sigma / (g (rho_l - rho_v))), theta in degrees. The capillary length of
+    # water at 100 C is sqrt(0.0589 / (9.81 x 957.4)) = 2.504 mm (tables: ~2.5 mm), so at 45 deg D_d = 0.936 x 2.504 =
+    # 2.344 mm, a departure radius of 1.17 mm ("about 1.2 mm", issue 9).
+    p = _params()
+    d = fritz_departure_diameter(p, 45.0)
+    assert abs(d - 2.344e-3) < 1e-6, d
+    assert abs(d / fritz_departure_diameter(p, 90.0) - 0.5) < 1e-12  # linear in theta
+
+
+def test_equivalent_radius_of_the_bubble_from_its_void_on_the_lattice():
+    # The scene's bubble is a lattice hole at the wall: its void (warp_mps.bubbles) is exactly the removed particles'
+    # cells, N l0^2 (the wall surface lies l0/2 beyond the wall row, as the liquid's edge beyond its outer row), so
+    # R_eq = sqrt(N l0^2 / pi) to round-off; against the circle of R_0 cut at 45 deg, N l0^2 differs by the lattice's
+    # quantisation, bounded by the perimeter's half-cell band: |A_N - A| <= (perimeter) l0 / 2.
+    p = _params()
+    scene = build_scene("nucleate_boiling", p)
+    l0 = p.particle_spacing
+    voids = find_voids(scene.positions.astype(np.float64), p)
+    (k,) = voids.bubbles
+    n = scene.info["removed"]
+    r_eq = float(equivalent_radius(voids.volumes[k], 2))
+    assert abs(r_eq / math.sqrt(n * l0 * l0 / math.pi) - 1.0) < 1e-9
+    r0, h = 3.0e-4, 3.0e-4 * math.cos(math.radians(45.0))
+    half = math.acos(-h / r0)  # half the arc above the wall
+    area = r0 * r0 * (half - math.sin(half) * math.cos(half))  # disc less the segment below y = 0
+    perimeter = 2 * r0 * half + 2 * r0 * math.sin(half)
+    assert abs(voids.volumes[k] - area) <= 0.5 * perimeter * l0, (voids.volumes[k], area)
+    # 3D: the sphere of the same volume
+    assert abs(float(equivalent_radius(4.0 / 3.0 * math.pi * 8.0, 3)) - 2.0) < 1e-12
+
+
+def test_departure_is_the_last_time_the_bubble_leaves_the_wall():
+    t = np.arange(8) * 1e-3
+    assert departure(t, [True, True, False, True, True, False, False, False]) == 5
+    assert departure(t, [True] * 8) is None
+    assert departure(t, [False] * 8) is None
+
+
+def test_contact_angle_only_at_the_heated_wall():
+    # nucleate_boiling's Scene.contact_walls: the bottom wall and dummies under the pool; after a step, every particle
+    # given the contact-angle normal lies at the bubble's foot (near the bottom, within 2 R_0 of the centre), none at
+    # the side walls where the open surface meets them. With contact_walls = None (every wall, engineer A's default)
+    # the side walls' surface particles take it too (the test can fail).
+    import dataclasses
+
+    p = _params()
+    scene = build_scene("nucleate_boiling", p)
+    cx = scene.info["bubble_centre"][0]
+    for walls, side_expected in ((scene.contact_walls, False), (None, True)):
+        s = MPSSolver(dataclasses.replace(scene, contact_walls=walls), p, device="cpu")
+        s.step()
+        contact = s.surface_tension.contact.numpy().astype(bool)
+        x = s.positions_star.numpy()[contact]
+        foot = np.abs(x[:, 0] - cx) < 2.0 * 3.0e-4
+        assert foot.sum() >= 2
+        side = (x[:, 0] < 3 * p.particle_spacing) | (x[:, 0] > 0.006 - 3 * p.particle_spacing)
+        assert bool(side.any()) == side_expected, x[side]
+        if not side_expected:
+            assert foot.all()
+
+
+def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat():
+    # Eq. 3's pair terms are antisymmetric: the heat the bottom wall conducts into the liquid (its pair terms, summed
+    # on the host each step, WallHeatMeter) is the rise of the liquid's sensible heat plus the latent heat taken at the
+    # bubble's interface (side walls adiabatic, the open surface has no neighbours beyond). Tolerance: float32
+    # storage of T (ulp 3.05e-5 K at 256-512 K; eq. 3's update is Kahan-compensated, so at most one ulp of drift per
+    # particle over the run) times rho C_p l0^2 = 0.0404 J/(m K),
+    # plus the latent accumulators (float32 E_i <= rho h_fg l0^2 = 21.6 J/m, ulp 1.9e-6 J/m, one rounding per interface
+    # particle per step), plus 1e-5 relative (the wall terms summed in float32 on the device, float64 here).
+    p = _params()
+    scene = build_scene("nucleate_boiling", p)
+    s = MPSSolver(scene, p, device="cpu")
+    h = run_boiling(s, end_time=4.0e-4)
+    n_fluid = scene.fluid_count
+    steps = len(h.times)
+    heat_capacity = p.density * p.specific_heat * p.particle_spacing**2
+    interface = 60  # the bubble's surface rows at R <= 0.5 mm: < 2 pi R / l0 x 2 rows
+    bound = n_fluid * 3.05e-5 * heat_capacity + steps * interface * 1.9e-6
+    wall = h.conduction[-1]
+    balance = h.latent[-1] + h.sensible[-1]
+    # the order of the flow (so the balance is not 0 = 0): the half space's wall flux k (T_w - T_b) / sqrt(pi alpha
+    # t_w) over the 6 mm wall for the run's time; eq. 8 with the wall at its T_w (thermal_wall "fixed") conducts less
+    # through the one-sided neighbourhood (docs/mafl.md), and the bubble's foot covers part of the wall: 0.3-1.2 of it
+    alpha = p.thermal_conductivity / (p.density * p.specific_heat)
+    flux = p.thermal_conductivity * 14.0 / math.sqrt(math.pi * alpha * scene.info["waiting_time"])
+    ratio = wall / (flux * 0.006 * h.times[-1])
+    assert 0.3 < ratio < 1.2, ratio
+    assert abs(wall - balance) <= bound + 1e-5 * abs(wall), (wall, balance, bound)
+    assert h.latent[-1] > 0.0  # the superheated foot evaporates
+    assert 2.5e-4 < h.radius[0] < 3.5e-4 and all(np.isfinite(h.radius))
