@@ -206,7 +206,8 @@ def test_nucleate_boiling_scene():
     from warp_mps.boiling import boiling_params
 
     p = boiling_params()
-    scene = build_scene("nucleate_boiling", p)
+    # engineer C's defaults (Han & Griffith's waiting time, the T_sat ring blended in) are tested in test_boiling.py
+    scene = build_scene("nucleate_boiling", p, waiting_time=0.05, interface_blend=0.0)
     assert {"temperature", "phase_change", "bubbles", "gravity"} <= scene.physics
     fluid = scene.kinds == 0
     y = scene.positions[fluid, 1].astype(np.float64)
@@ -229,7 +230,7 @@ def test_bubble_grows_in_superheated_liquid_and_its_vapour_is_the_latent_heat_ta
     from warp_mps.boiling import boiling_params
 
     p = boiling_params()
-    scene = build_scene("nucleate_boiling", p, bulk_temperature=383.15)
+    scene = build_scene("nucleate_boiling", p, bulk_temperature=383.15, interface_blend=0.0)
     solver = MPSSolver(scene, p, device="cpu")
     solver.step()
     (b0,) = solver.bubbles.bubbles.values()
