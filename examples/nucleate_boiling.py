@@ -28,7 +28,7 @@ class Example:
         stage_path="nucleate_boiling.usd",
         *,
         resolution=60,
-        fps=1000,
+        fps=500,
         h5_path=None,
         png_dir=None,
         verbose=False,
@@ -115,8 +115,8 @@ if __name__ == "__main__":
         default="nucleate_boiling.usd",
         help="Path to the output USD file.",
     )
-    parser.add_argument("--num-frames", type=int, default=10, help="Total number of frames (at --fps).")
-    parser.add_argument("--fps", type=int, default=1000, help="Frames per simulated second.")
+    parser.add_argument("--num-frames", type=int, default=20, help="Total number of frames (at --fps).")
+    parser.add_argument("--fps", type=int, default=500, help="Frames per simulated second.")
     parser.add_argument("--resolution", type=int, default=60, help="Particles over the pool depth (6 mm / l0).")
     parser.add_argument("--wall-temperature", type=float, default=110.0, help="T_w [C].")
     parser.add_argument("--viscosity-factor", type=float, default=30.0, help="Liquid viscosity / water's.")

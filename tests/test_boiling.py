@@ -164,3 +164,48 @@ def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat():
     assert abs(wall - balance) <= bound + 1e-5 * abs(wall), (wall, balance, bound)
     assert h.latent[-1] > 0.0  # the superheated foot evaporates
     assert 2.5e-4 < h.radius[0] < 3.5e-4 and all(np.isfinite(h.radius))
+
+
+def test_interface_release_time_gives_up_the_fraction_dt_over_tau():
+    # kernels.absorb_interface_heat with tau > 0: an interface particle at T_sat + dT gives up rho C_p V dT dt / tau
+    # per step as latent heat (its T falls by dT dt / tau), the rest stays; tau = 0: all of it, T = T_sat (B's rule).
+    from warp_mps import kernels as K
+
+    c = K.PhaseChangeConstants()
+    c.saturation_temperature = 373.15
+    c.heat_capacity = 0.0404
+    c.latent_capacity = 21.6
+    c.park_origin = wp.vec3(1.0, 0.0, 0.0)
+    c.park_pitch = 1.0
+    c.masked = 0
+    dt, tau, excess = 1.0e-5, 4.0e-5, 8.0
+    for release, fraction in ((tau, dt / tau), (0.0, 1.0)):
+        c.release_time = release
+        one = dict(dtype=wp.uint8, device="cpu")
+        temperature = wp.array([373.15 + excess], dtype=float, device="cpu")
+        latent = wp.zeros(1, dtype=float, device="cpu")
+        absorbed = wp.zeros(1, dtype=float, device="cpu")
+        wp.launch(
+            K.absorb_interface_heat,
+            dim=1,
+            inputs=[
+                c,
+                wp.array([1], **one),
+                wp.array([1], **one),
+                wp.array([dt, 1.0 / dt**2], dtype=float, device="cpu"),
+            ],
+            outputs=[
+                wp.zeros(1, dtype=wp.int8, device="cpu"),
+                temperature,
+                wp.zeros(1, dtype=float, device="cpu"),
+                latent,
+                absorbed,
+                wp.zeros(1, dtype=wp.vec3, device="cpu"),
+                wp.zeros(1, dtype=wp.vec3, device="cpu"),
+                wp.zeros(1, dtype=wp.int32, device="cpu"),
+            ],
+            device="cpu",
+        )
+        q = c.heat_capacity * excess * fraction
+        assert abs(absorbed.numpy()[0] / q - 1.0) < 1e-5 and abs(latent.numpy()[0] / q - 1.0) < 1e-5
+        assert abs(temperature.numpy()[0] - (373.15 + excess * (1.0 - fraction))) < 1e-4

@@ -84,6 +84,9 @@ class NucleateBoilingOptions:
     """Inner width (5 departure radii of ~1.2 mm, Fritz)."""
     water_depth: float = 0.006
     """Pool depth."""
+    freeboard: float = 0.003
+    """Height of the side walls above the pool: the growing bubble lifts the surface (a 1.2 mm bubble by 0.75 mm over
+    6 mm) and it sloshes; at 10 l0 (engineer B's) a particle went over the wall at 114 C."""
     bulk_temperature: float = 369.15
     """T_b: the liquid beyond the boundary layer (96 C)."""
     wall_temperature: float = 383.15
@@ -103,6 +106,7 @@ class NucleateBoilingOptions:
         l0 = params.particle_spacing
         if params.dim != 2:
             raise ParameterError(f"dim = {params.dim!r}: the nucleate_boiling scene is 2D")
+        _check_range("freeboard", self.freeboard, 0.0, 1.0)
         for name in ("tank_width", "water_depth"):
             _check_range(name, getattr(self, name), 0.0, 1.0, open_lo=True)
             if getattr(self, name) < 10 * l0:
@@ -222,7 +226,7 @@ def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
         params,
         water_depth=o.water_depth,
         tank_width=o.tank_width,
-        tank_height=o.water_depth + 10 * params.particle_spacing,
+        tank_height=o.water_depth + max(o.freeboard, 10 * params.particle_spacing),
     )
     waiting = waiting_time(params, o) if o.waiting_time is None else o.waiting_time
     alpha = thermal_diffusivity(params)
