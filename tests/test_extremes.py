@@ -227,6 +227,8 @@ BAD_PARAMS = {
     "bubble_cover_radius": (0.5, "bubble_cover_radius = 0.5: allowed range is [0.71, 1.5]"),
     "bubble_minimum_area": (-1.0, "bubble_minimum_area = -1.0: allowed range is [0, 1e+06]"),
     "bubble_stiffness": (0.0, "bubble_stiffness = 0.0: allowed range is (0, 1e+09]"),
+    # issue 9 (engineer C)
+    "interface_release_time": (-1.0, "interface_release_time = -1.0: allowed range is [0, 1000]"),
     # issue 5: multigrid preconditioner
     "pressure_preconditioner": ("amg", "pressure_preconditioner = 'amg': allowed values are jacobi, multigrid"),
     "multigrid_cell_ratio": (0.5, "multigrid_cell_ratio = 0.5: allowed range is [1, 4]"),
