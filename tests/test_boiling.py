@@ -209,17 +209,3 @@ def test_interface_release_time_gives_up_the_fraction_dt_over_tau():
         q = c.heat_capacity * excess * fraction
         assert abs(absorbed.numpy()[0] / q - 1.0) < 1e-5 and abs(latent.numpy()[0] / q - 1.0) < 1e-5
         assert abs(temperature.numpy()[0] - (373.15 + excess * (1.0 - fraction))) < 1e-4
-
-
-def test_bubble_with_surface_tension_is_at_rest_at_the_laplace_pressure():
-    # With surface tension the breathing law's reference is p_h + sigma / R (Young-Laplace, 2D), R the void's
-    # equivalent radius: the placed bubble (m_v from p_h V / (R_v T_sat)) starts at p_b - p_h = sigma / R less the
-    # stiffness's share K sigma / (R p_0) (1 %), instead of a 20 % volume deficit sigma / (R K). Bound: 3 % (that 1 %
-    # plus the centroid's hydrostatic offset rho g dy / (sigma / R) < 0.5 % for dy < l0).
-    p = _params()
-    s = MPSSolver(build_scene("nucleate_boiling", p), p, device="cpu")
-    s.step()
-    (b,) = s.bubbles.bubbles.values()
-    laplace = SIGMA / float(equivalent_radius(b.volume, 2))
-    jump = b.pressure - s.bubbles.hydrostatic_pressure(b.centroid[1])
-    assert abs(jump / laplace - 1.0) < 0.03, (jump, laplace)

@@ -193,12 +193,6 @@ class VapourBubbles:
                 b.vapour_mass, b.initial_pressure = b.initial_pressure * b.volume / self.gas, None
             mass = max(b.vapour_mass, 0.0)  # < 0: the interface rows condensed more than the vapour held
             b.gas_pressure = mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
-            if p.surface_tension > 0.0 and b.volume > 0:
-                # issue 9 (engineer C): with surface tension the vapour is at rest at p_h + (d - 1) sigma / R (Young-
-                # Laplace, R the equivalent radius), not p_h: without it the breathing law holds the Laplace jump
-                # only by a volume deficit sigma / (R K) (20 % at R = 3 l0 = 0.3 mm, K = 1000 Pa)
-                radius = (b.volume / np.pi) ** 0.5 if self.dim == 2 else (3.0 * b.volume / (4.0 * np.pi)) ** (1 / 3)
-                ph = ph + (self.dim - 1) * p.surface_tension / radius
             v_eq = mass * self.gas / ph
             b.equilibrium_volume = v_eq
             # relative excess volume clamped at -1 (V_eq -> 0: a bubble that condensed is pulled shut at p_h - K)
