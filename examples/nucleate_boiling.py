@@ -51,10 +51,13 @@ class Example:
         self.frame = 0
 
     def step(self):
-        """Advance one frame (several MPS steps)."""
+        """Advance one frame: whole MPS steps at the solver's own dt until the frame time is reached (not shortened to
+        land on it, as advance_to does: the start of this scene is sensitive to the step sequence, docs/boiling.md;
+        stepped so, the run is tools/boiling_run.py's, step for step)."""
         target = (self.frame + 1) * self.frame_dt
-        stats = self.solver.advance_to(target)
-        self.sim_time = target
+        while self.solver.time < target - 1e-12:
+            stats = self.solver.step()
+        self.sim_time = self.solver.time
         self.frame += 1
         if self.verbose:
             bubbles = self.solver.bubbles.bubbles.values()

@@ -55,14 +55,14 @@ fig.savefig(f"{args.out}/nucleate_heat_split.png", dpi=120)
 pick = args.frames_of if args.frames_of is not None else [r["args"]["wall"] for r in runs].index(110.0)
 frames = runs[pick]["frames"]
 sel = np.linspace(0, len(frames) - 1, 8).round().astype(int)
-fig, axs = plt.subplots(2, 4, figsize=(11, 6))
+fig, axs = plt.subplots(2, 4, figsize=(10, 8.6))
 for ax, i in zip(axs.ravel(), sel, strict=True):
     t, x, kinds, temp = frames[i]
     f = kinds == 0
     ax.scatter(1e3 * x[~f, 0], 1e3 * x[~f, 1], s=1, c="0.6", linewidths=0)
     ax.scatter(1e3 * x[f, 0], 1e3 * x[f, 1], s=2, c=temp[f] - 273.15, cmap="coolwarm", vmin=96, vmax=110, linewidths=0)
     ax.set_xlim(0.5, 5.5)
-    ax.set_ylim(-0.4, 4.0)
+    ax.set_ylim(-0.4, 6.3)
     ax.set_aspect("equal")
     ax.set_title(f"{1e3 * t:.0f} ms", fontsize=9)
     ax.set_xticks([])
