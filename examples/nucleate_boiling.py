@@ -1,5 +1,5 @@
 """Nucleate boiling (paper 4.3; Yoon, Koshizuka & Oka 2001; experiment of Han & Griffith 1965), 2D MPS with
-lumped-vapour bubbles, phase change and surface tension; ~5 min on --device cpu.
+lumped-vapour bubbles, phase change and surface tension; ~2 min on --device cpu.
 
 Water at 1 atm, bulk 96 C, over a wall held at 110 C: the thermal boundary layer of the waiting period (pure
 conduction, t_w from Han & Griffith's nucleation criterion) is taken as its exact solution, then a vapour bubble of
