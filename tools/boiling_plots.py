@@ -69,5 +69,5 @@ for ax, i in zip(axs.ravel(), sel, strict=True):
     ax.set_yticks([])
 fig.suptitle(f"T_w = {runs[pick]['args']['wall']:g} C, bulk 96 C: particles coloured by T (96-110 C)")
 fig.tight_layout()
-fig.savefig(f"{args.out}/nucleate_frames.png", dpi=110)
+fig.savefig(f"{args.out}/nucleate_frames.png", dpi=75)
 print("wrote", f"{args.out}/nucleate_radius.png, nucleate_heat_split.png, nucleate_frames.png")
