@@ -3,8 +3,8 @@ gas pressure (kernels.pressure.apply_surface_pressure)."""
 
 import warp as wp
 
-from .constants import DUMMY, FLUID, MPSConstants
-from .weight import gradient_pair, weight
+from .constants import MPSConstants
+from .correction import correct_particle
 
 wp.set_module_options({"enable_backward": False})
 
@@ -32,30 +32,17 @@ def apply_pressure_gradient_gas(
     surface (P_i = 0 <= every P_j, clamped) the two forms are the same sum.
     """
     i = wp.tid()
-    xi = positions_star[i]
-    vi = velocities_star[i]
-    if kinds[i] != FLUID:
-        positions[i] = xi
-        velocities[i] = vi
-        return
-    count = neighbor_counts[i]
-    re = c.radius_gradient
-    p_i = pressure[i]
-    if c.minimum_pressure_gradient != 0 and free_surface[i] == wp.uint8(0):
-        for k in range(count):
-            j = neighbors[k, i]
-            if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
-                p_i = wp.min(p_i, pressure[j])
-    grad = wp.vec3(0.0)
-    for k in range(count):
-        j = neighbors[k, i]
-        if kinds[j] != DUMMY:
-            r_ij = positions_star[j] - xi
-            w = weight(wp.length(r_ij), re)
-            if w > 0.0:
-                grad += gradient_pair(p_i, pressure[j], r_ij, w)
-    grad = grad * (float(c.dim) / c.n0_gradient)
-    dt = time_step[0]
-    du = grad * (-dt / c.density)
-    velocities[i] = vi + du
-    positions[i] = xi + du * dt
+    correct_particle(
+        c,
+        positions_star,
+        velocities_star,
+        pressure,
+        kinds,
+        neighbors,
+        neighbor_counts,
+        time_step,
+        i,
+        c.minimum_pressure_gradient != 0 and free_surface[i] == wp.uint8(0),
+        positions,
+        velocities,
+    )

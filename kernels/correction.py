@@ -8,6 +8,52 @@ from .weight import gradient_pair, weight
 wp.set_module_options({"enable_backward": False})
 
 
+@wp.func
+def correct_particle(
+    c: MPSConstants,
+    positions_star: wp.array[wp.vec3],
+    velocities_star: wp.array[wp.vec3],
+    pressure: wp.array[float],
+    kinds: wp.array[wp.int8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    time_step: wp.array[float],
+    i: int,
+    take_minimum: bool,
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
+):
+    """Eq. 6 for particle i: u = u* - dt/rho <grad P>, r = r* + dt u' (fluid; others keep r*, u*), with P_i
+    replaced by the smallest P among i and its neighbours when take_minimum."""
+    xi = positions_star[i]
+    vi = velocities_star[i]
+    if kinds[i] != FLUID:
+        positions[i] = xi
+        velocities[i] = vi
+        return
+    count = neighbor_counts[i]
+    re = c.radius_gradient
+    p_i = pressure[i]
+    if take_minimum:
+        for k in range(count):
+            j = neighbors[k, i]
+            if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
+                p_i = wp.min(p_i, pressure[j])
+    grad = wp.vec3(0.0)
+    for k in range(count):
+        j = neighbors[k, i]
+        if kinds[j] != DUMMY:
+            r_ij = positions_star[j] - xi
+            w = weight(wp.length(r_ij), re)
+            if w > 0.0:
+                grad += gradient_pair(p_i, pressure[j], r_ij, w)
+    grad = grad * (float(c.dim) / c.n0_gradient)
+    dt = time_step[0]  # [0] dt, [1] 1/dt^2
+    du = grad * (-dt / c.density)
+    velocities[i] = vi + du
+    positions[i] = xi + du * dt
+
+
 @wp.kernel
 def apply_pressure_gradient(
     c: MPSConstants,
@@ -28,30 +74,17 @@ def apply_pressure_gradient(
     MPS textbook's stabilised gradient); the paper's eq. 6 uses P_i itself.
     """
     i = wp.tid()
-    xi = positions_star[i]
-    vi = velocities_star[i]
-    if kinds[i] != FLUID:
-        positions[i] = xi
-        velocities[i] = vi
-        return
-    count = neighbor_counts[i]
-    re = c.radius_gradient
-    p_i = pressure[i]
-    if c.minimum_pressure_gradient != 0:
-        for k in range(count):
-            j = neighbors[k, i]
-            if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
-                p_i = wp.min(p_i, pressure[j])
-    grad = wp.vec3(0.0)
-    for k in range(count):
-        j = neighbors[k, i]
-        if kinds[j] != DUMMY:
-            r_ij = positions_star[j] - xi
-            w = weight(wp.length(r_ij), re)
-            if w > 0.0:
-                grad += gradient_pair(p_i, pressure[j], r_ij, w)
-    grad = grad * (float(c.dim) / c.n0_gradient)
-    dt = time_step[0]  # [0] dt, [1] 1/dt^2
-    du = grad * (-dt / c.density)
-    velocities[i] = vi + du
-    positions[i] = xi + du * dt
+    correct_particle(
+        c,
+        positions_star,
+        velocities_star,
+        pressure,
+        kinds,
+        neighbors,
+        neighbor_counts,
+        time_step,
+        i,
+        c.minimum_pressure_gradient != 0,
+        positions,
+        velocities,
+    )
