@@ -733,29 +733,13 @@ class MPSSolver:
         if self.params.cmps_gradient:
             self._correct_cmps()
             return
+        kernel, surface = K.apply_pressure_gradient, []
         if self.bubbles is not None or self.surface_tension is not None:
             # eq. 6 with P_i kept at surface particles: a gas pressure (bubbles) or sigma kappa (surface tension)
             # on the Dirichlet rows (issue 9, kernels.bubbles)
-            wp.launch(
-                K.apply_pressure_gradient_gas,
-                dim=self.particle_count,
-                inputs=[
-                    self.constants,
-                    self.positions_star,
-                    self.velocities_star,
-                    self.pressure,
-                    self.kinds,
-                    self.free_surface,
-                    self.neighbors,
-                    self.neighbor_counts,
-                    self._time_step,
-                ],
-                outputs=[self.positions, self.velocities],
-                device=self.device,
-            )
-            return
+            kernel, surface = K.apply_pressure_gradient_gas, [self.free_surface]
         wp.launch(
-            K.apply_pressure_gradient,
+            kernel,
             dim=self.particle_count,
             inputs=[
                 self.constants,
@@ -763,6 +747,7 @@ class MPSSolver:
                 self.velocities_star,
                 self.pressure,
                 self.kinds,
+                *surface,
                 self.neighbors,
                 self.neighbor_counts,
                 self._time_step,
