@@ -132,9 +132,12 @@ def tradeoff(args) -> int:
     # Martin & Moyce's front lags every MPS front by the gate's opening, so the experiment alone cannot
     # rank resolutions).
     jobs = [("reference", REFERENCE[0], REFERENCE[1], REFERENCE[2]), ("baseline", "baseline (defaults)", 20, {})]
+    queued = {(res, json.dumps(changes, sort_keys=True)) for _, _, res, changes in jobs}
     for knob in args.grid:
         for label, res, changes in GRIDS[knob]:
-            if not (res == 20 and not changes):
+            key = (res, json.dumps(changes, sort_keys=True))  # a setting two knobs share (a/l0 = 40) runs once
+            if key not in queued:
+                queued.add(key)
                 jobs.append((knob, label, res, changes))
     rows = []
     reference = None
