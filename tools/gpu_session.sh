@@ -3,10 +3,10 @@
 #   tests: the cuda variants of the tests of the kernels never run on a GPU (issues 7, 8, 9), then the 2D stage
 #          benchmark at 1e6 particles;
 #   bench: the 2D benchmark at 4e6 particles and the finer wave example (res 30), timed;
-#   waves: the breaking-mode sweep at h/l0 = SWEEP_RESOLUTION (30) with its cases side by side (SWEEP_SET: e.g.
+#   waves: (the finer wave example at EXAMPLE_RESOLUTION first, if set) the breaking-mode sweep at h/l0 = SWEEP_RESOLUTION (30) with its cases side by side (SWEEP_SET: e.g.
 #          "--set pressure_preconditioner=multigrid");
 #   bench3d: the 3D benchmark at BENCH3 (1200000 asked: the bench's scaling lands at ~0.87x) particles, with the
-#          multigrid rows.
+#          multigrid rows, then the cuda variants of the issue-9 and multigrid tests.
 # Each part under its own time limit; results in $OUT (8 files at most).
 set -uo pipefail
 source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
@@ -14,6 +14,11 @@ bench() {  # dim count tag timeout
   timeout "$4" python3 -m warp_mps bench --device cuda:0 --dim "$1" --particle-count "$2" --repeat "${REPEAT:-3}" \
     --quiet --json "$OUT/bench_$3.json" > "$OUT/bench_$3.md" 2>&1
   echo "bench $3 rc=$?"; grep -E "particles\*\*|bandwidth|whole step" "$OUT/bench_$3.md" | head -8
+}
+example() {  # the wave example at EXAMPLE_RESOLUTION (30), timed, and its breaking plot
+  timeout "${T_EXAMPLE:-200}" python3 "$R/examples/wave_breaking.py" --device cuda:0 --resolution "${EXAMPLE_RESOLUTION:-30}" \
+    --stage-path None --h5 /tmp/wb_fine.h5 2>&1 | tr '\r' '\n' | grep -v "^ *$" | tail -3 | tee "$OUT/example_fine.txt"
+  timeout 60 python3 "$R/tools/plot_breaking.py" /tmp/wb_fine.h5 --out "$OUT/wave_breaking_fine.png" 2>&1 | tail -2
 }
 case "${PART:?PART = tests | bench | waves}" in
   tests)
@@ -26,11 +31,12 @@ case "${PART:?PART = tests | bench | waves}" in
     ;;
   bench)
     bench 2 4000000 2d_4m "${T_BENCH:-330}"
-    timeout "${T_EXAMPLE:-200}" python3 "$R/examples/wave_breaking.py" --device cuda:0 --resolution "${EXAMPLE_RESOLUTION:-30}" \
-      --stage-path None --h5 /tmp/wb_fine.h5 2>&1 | tr '\r' '\n' | grep -v "^ *$" | tail -3 | tee "$OUT/example_fine.txt"
-    timeout 60 python3 "$R/tools/plot_breaking.py" /tmp/wb_fine.h5 --out "$OUT/wave_breaking_fine.png" 2>&1 | tail -2
+    example
     ;;
   waves)
+    if [ -n "${EXAMPLE_RESOLUTION:-}" ]; then  # the finer example first: it also fills the kernel cache the cases share
+      example
+    fi
     timeout "${SWEEP_TIMEOUT:-540}" python3 -m warp_mps sweep wave_breaking --device cuda:0 --jobs "${JOBS:-9}" \
       --slopes ${SLOPES:-0.05 0.1 0.3} --periods ${PERIODS:-0.8 1.2 1.6} --resolution "${SWEEP_RESOLUTION:-30}" \
       --out "$OUT/sweep" --quiet ${SWEEP_SET:-} 2> "$OUT/sweep.err" | tail -3
@@ -38,5 +44,9 @@ case "${PART:?PART = tests | bench | waves}" in
     ;;
   bench3d)
     bench 3 "${BENCH3:-1200000}" 3d "${T_BENCH:-400}"
+    # the cuda variants of the tests of the kernels never yet run on a GPU (issue 9, multigrid)
+    timeout "${T_TESTS:-150}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
+      "$R/tests/test_multigrid.py" "$R/tests/test_surface_tension.py" "$R/tests/test_bubbles.py" \
+      "$R/tests/test_boiling.py" "$R/tests/test_phase_change.py" -k "cuda" 2>&1 | tee "$OUT/pytest9.log" | tail -6
     ;;
 esac
