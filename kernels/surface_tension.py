@@ -27,6 +27,7 @@ Every kernel gathers (writes its own particle only).
 import warp as wp
 
 from .constants import DUMMY, FLUID, WALL
+from .weight import MIN_DISTANCE_RATIO
 
 wp.set_module_options({"enable_backward": False})
 
@@ -320,3 +321,49 @@ def add_laplace_pressure(
     total, weights = smoothed_curvature(c, i, positions, curvature, fitted, contact, neighbors, neighbor_counts)
     if weights > 0.0:
         surface_pressure[i] = surface_pressure[i] + c.sigma * total / weights
+
+
+@wp.kernel
+def compute_interface_shift(
+    c: SurfaceTensionConstants,
+    re: float,
+    diffusion: float,
+    shift_max: float,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    outermost: wp.array[wp.uint8],
+    normals: wp.array[wp.vec3],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    shift: wp.array[wp.vec3],
+):
+    """Surface-aware Fickian shift (Lind, Xu, Stansby & Rogers 2012, J. Comput. Phys. 231, eqs. 8 and 12):
+    dr_i = -D grad(n)_i (eq. 5's n over all neighbours within r_e, so walls push back too), D = diffusion
+    [m^2 / number density], and at the interface (eq. 11 flags, outermost particles and fluid particles with an
+    outermost neighbour within r_e) only its tangential part, (I - n n) dr with the colour normal n: the particles
+    spread evenly along the surface and under it, none is moved across it (the surface's own grad n points inward
+    and would pull it in). |dr| <= shift_max. Walls and dummies are not moved."""
+    i = wp.tid()
+    dr = wp.vec3(0.0)
+    if kinds[i] == FLUID:
+        xi = positions[i]
+        g = wp.vec3(0.0)
+        near = free_surface[i] != wp.uint8(0) or outermost[i] != wp.uint8(0)
+        for k in range(neighbor_counts[i]):
+            j = neighbors[k, i]
+            r_ij = positions[j] - xi
+            r = wp.length(r_ij)
+            if r < re:
+                rr = wp.max(r, MIN_DISTANCE_RATIO * re)  # eq. 4's distance floor
+                g += r_ij * (re / (rr * rr * rr))
+                if kinds[j] == FLUID and outermost[j] != wp.uint8(0):
+                    near = True
+        dr = g * (-diffusion)
+        n = normals[i]
+        if near and wp.length(n) > 0.0:
+            dr = dr - n * wp.dot(n, dr)
+        length = wp.length(dr)
+        if length > shift_max:
+            dr = dr * (shift_max / length)
+    shift[i] = dr

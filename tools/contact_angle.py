@@ -83,6 +83,21 @@ def measure(solver) -> dict:
     }
 
 
+def set_params(items: list[str]) -> dict:
+    """--set KEY=VALUE items as MPSParams fields, typed as the fields are (warp_mps.cli's rules)."""
+    import dataclasses
+
+    from warp_mps.cli import _coerce
+
+    types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
+    kinds = {"float": float, "int": int, "bool": bool, "str": str}
+    out = {}
+    for item in items:
+        key, text = item.split("=", 1)
+        out[key] = _coerce(key, text, kinds.get(str(types[key]), float))
+    return out
+
+
 def run(args) -> dict:
     p = MPSParams(
         particle_spacing=args.radius / args.resolution,
@@ -93,6 +108,8 @@ def run(args) -> dict:
         clamp_negative_pressure=False,  # a concave surface holds a negative gauge pressure sigma kappa
         contact_line_band=args.band,
         outermost_surface_rows=args.outermost_rows,
+        interface_shifting=args.interface_shifting,
+        **set_params(args.set),
     )
     scene = sessile_drop(p, args.radius)
     solver = MPSSolver(scene, p, device=args.device)
@@ -177,6 +194,10 @@ def main() -> None:
     parser.add_argument("--frame-dt", type=float, default=1.0e-3, help="[s]")
     parser.add_argument("--settle", type=float, default=0.02, help="start of the averaging window [s]")
     parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="any other MPSParams field")
+    parser.add_argument(
+        "--interface-shifting", type=float, default=0.0, help="MPSParams.interface_shifting A (issue 9, session 4)"
+    )
     parser.add_argument("--plot", default="docs/boiling/contact_angle.png", help="PNG path, or None")
     args = parser.parse_known_args()[0]
     wp.config.log_level = wp.LOG_WARNING

@@ -219,6 +219,13 @@ class MPSParams:
     (T_i - T_sat) / tau, i.e. a fraction min(1, dt / tau) per step (kernels.phase_change); 0 = all at once, the
     particle held at T_sat (engineer B's rule). tau = l0^2 / (2 alpha) is the conduction across the half spacing
     between a particle's centre and the interface (flux 2 k (T_i - T_sat) / l0 per interface length l0)."""
+    # -- issue 9, session 4: surface tension at water's own viscosity (docs/boiling.md, "Water's own viscosity").
+    # Read only with surface_tension > 0; at 0 nothing is allocated or launched.
+    interface_shifting: float = 0.0
+    """A of the surface-aware particle shift after each step, dr_i = -A l0^2 grad(n)_i / n0 with only its tangential
+    part at the interface (Lind et al. 2012; kernels.surface_tension.compute_interface_shift), |dr| <= 0.2 l0;
+    0 = off. Needs surface_tension > 0; not with particle_shifting (issue 8's, which moves the particles under
+    the surface across it)."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -312,6 +319,17 @@ class MPSParams:
         _check_range("bubble_stiffness", self.bubble_stiffness, 0.0, 1.0e9, open_lo=True)
         # issue 9 (engineer C)
         _check_range("interface_release_time", self.interface_release_time, 0.0, 1.0e3)
+        # issue 9, session 4
+        _check_range("interface_shifting", self.interface_shifting, 0.0, 10.0)
+        if self.interface_shifting > 0.0 and self.surface_tension <= 0.0:
+            raise ParameterError(
+                f"interface_shifting = {self.interface_shifting!r}: needs surface_tension > 0 (the interface normals)"
+            )
+        if self.interface_shifting > 0.0 and self.particle_shifting > 0.0:
+            raise ParameterError(
+                f"interface_shifting = {self.interface_shifting!r} with particle_shifting = "
+                f"{self.particle_shifting!r}: choose one shift"
+            )
         # issue 5: multigrid preconditioner
         if self.pressure_preconditioner not in PRESSURE_PRECONDITIONERS:
             raise ParameterError(

@@ -416,6 +416,8 @@ class MPSSolver:
         self._correct()  # pressure gradient (eq. 6) -> u, r at n+1
         if self.params.particle_shifting > 0.0:
             self._shift_particles()  # Fickian shifting (Lind et al. 2012; optional, issue 8)
+        if self.surface_tension is not None and self.params.interface_shifting > 0.0:
+            self.surface_tension.shift()  # surface-aware shifting (Lind et al. 2012; issue 9, session 4)
         if self.mafl is None:  # with MAFL the health is reduced after the relocation (step), not twice
             self._reduce_health()
 

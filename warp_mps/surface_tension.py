@@ -19,6 +19,7 @@ import warp as wp
 
 from . import kernels as K
 from .kernels import surface_tension as KS
+from .pressure_options import SHIFT_MAX_RATIO
 
 __all__ = ["SurfaceTensionStage", "surface_tension_constants", "interface_curvature", "contact_wall_mask"]
 
@@ -58,6 +59,10 @@ class SurfaceTensionStage:
         self.contact_walls = contact_wall_mask(solver.scene, n, device=d)
         """1 at the walls where the contact angle acts (Scene.contact_walls; every wall when None)."""
         self.surface_pressure = solver.add_surface_pressure_source(self.fill, graph_safe=True)
+        p = solver.params
+        if p.interface_shifting > 0.0:  # issue 9, session 4
+            self._shift = wp.zeros(n, dtype=wp.vec3, device=d)
+            self.shift_diffusion = p.interface_shifting * p.particle_spacing**2 / solver.lattice.n0_number_density
 
     def detect_interface(self) -> None:
         """Normals, outermost particles (and, with params.outermost_surface_rows, those made free-surface rows too);
@@ -111,6 +116,32 @@ class SurfaceTensionStage:
             outputs=[self.surface_pressure],
             device=s.device,
         )
+
+
+    def shift(self) -> None:
+        """The surface-aware particle shift (params.interface_shifting; kernels.surface_tension.
+        compute_interface_shift) at r^{n+1}, with this step's interface flags and normals (taken at r*)."""
+        s = self.solver
+        wp.launch(
+            KS.compute_interface_shift,
+            dim=s.particle_count,
+            inputs=[
+                self.constants,
+                s.constants.radius_number_density,
+                self.shift_diffusion,
+                SHIFT_MAX_RATIO * s.params.particle_spacing,
+                s.positions,
+                s.kinds,
+                s.free_surface,
+                self.outermost,
+                self.guess_normals,
+                s.neighbors,
+                s.neighbor_counts,
+            ],
+            outputs=[self._shift],
+            device=s.device,
+        )
+        wp.launch(K.apply_particle_shift, dim=s.particle_count, inputs=[self._shift, s.positions], device=s.device)
 
 
 def launch_interface_detection(
