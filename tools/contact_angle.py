@@ -111,7 +111,7 @@ def run(args) -> dict:
         interface_shifting=args.interface_shifting,
         **set_params(args.set),
     )
-    scene = sessile_drop(p, args.radius)
+    scene = sessile_drop(p, args.radius, initial_angle=args.initial_angle)
     solver = MPSSolver(scene, p, device=args.device)
     rows, failure = [], None
     t0 = time.perf_counter()
@@ -184,6 +184,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     parser.add_argument("--device", default="cpu")
     parser.add_argument("--angle", type=float, default=45.0, help="set contact angle [deg]")
+    parser.add_argument("--initial-angle", type=float, default=90.0, help="angle of the starting cap [deg]")
     parser.add_argument("--radius", type=float, default=1.0e-3, help="R0 of the initial half-disc [m]")
     parser.add_argument("--resolution", type=float, default=12.0, help="R0 / l0")
     parser.add_argument("--sigma", type=float, default=0.0589, help="[N/m]")

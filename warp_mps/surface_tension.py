@@ -21,7 +21,19 @@ from . import kernels as K
 from .kernels import surface_tension as KS
 from .pressure_options import SHIFT_MAX_RATIO
 
-__all__ = ["SurfaceTensionStage", "surface_tension_constants", "interface_curvature", "contact_wall_mask"]
+WATER_VISCOSITY_SETTINGS = {"relaxation": 0.05, "outermost_surface_rows": True, "interface_shifting": 0.01}
+"""MPSParams fields with which a drop at water's own viscosity (Oh = 0.0012) holds sigma / R for ~10 capillary times
+at R/l0 = 8-16 (docs/boiling.md, "Water's own viscosity", issue 9 session 4): the density source of eq. 10 relaxed
+4x further (its pressure scale rho l0^2 / dt^2 is 2 pi sigma / l0 at the capillary step, 2 pi R / l0 times sigma / R),
+every outermost particle a Dirichlet row, and the surface-aware shift. Opt-in: not the defaults."""
+
+__all__ = [
+    "WATER_VISCOSITY_SETTINGS",
+    "SurfaceTensionStage",
+    "surface_tension_constants",
+    "interface_curvature",
+    "contact_wall_mask",
+]
 
 
 def surface_tension_constants(params) -> KS.SurfaceTensionConstants:
@@ -62,7 +74,6 @@ class SurfaceTensionStage:
         p = solver.params
         if p.interface_shifting > 0.0:  # issue 9, session 4
             self._shift = wp.zeros(n, dtype=wp.vec3, device=d)
-            self.shift_diffusion = p.interface_shifting * p.particle_spacing**2 / solver.lattice.n0_number_density
 
     def detect_interface(self) -> None:
         """Normals, outermost particles (and, with params.outermost_surface_rows, those made free-surface rows too);
@@ -117,31 +128,52 @@ class SurfaceTensionStage:
             device=s.device,
         )
 
-
     def shift(self) -> None:
         """The surface-aware particle shift (params.interface_shifting; kernels.surface_tension.
         compute_interface_shift) at r^{n+1}, with this step's interface flags and normals (taken at r*)."""
         s = self.solver
-        wp.launch(
-            KS.compute_interface_shift,
-            dim=s.particle_count,
-            inputs=[
-                self.constants,
-                s.constants.radius_number_density,
-                self.shift_diffusion,
-                SHIFT_MAX_RATIO * s.params.particle_spacing,
-                s.positions,
-                s.kinds,
-                s.free_surface,
-                self.outermost,
-                self.guess_normals,
-                s.neighbors,
-                s.neighbor_counts,
-            ],
-            outputs=[self._shift],
+        launch_interface_shift(
+            self.constants,
+            s.params,
+            s.lattice,
+            s.positions,
+            s.kinds,
+            s.free_surface,
+            self.outermost,
+            self.guess_normals,
+            s.neighbors,
+            s.neighbor_counts,
+            self._shift,
             device=s.device,
         )
         wp.launch(K.apply_particle_shift, dim=s.particle_count, inputs=[self._shift, s.positions], device=s.device)
+
+
+def launch_interface_shift(
+    c, params, lattice, positions, kinds, free_surface, outermost, normals, neighbors, counts, shift, device
+) -> None:
+    """shift = the surface-aware Fickian shift of every particle (kernels.surface_tension.compute_interface_shift),
+    D = interface_shifting l0^2 / n0, |dr| <= SHIFT_MAX_RATIO l0 (as issue 8's)."""
+    l0 = params.particle_spacing
+    wp.launch(
+        KS.compute_interface_shift,
+        dim=len(kinds),
+        inputs=[
+            c,
+            params.radius_number_density * l0,
+            params.interface_shifting * l0 * l0 / lattice.n0_number_density,
+            SHIFT_MAX_RATIO * l0,
+            positions,
+            kinds,
+            free_surface,
+            outermost,
+            normals,
+            neighbors,
+            counts,
+        ],
+        outputs=[shift],
+        device=device,
+    )
 
 
 def launch_interface_detection(
@@ -222,7 +254,8 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
     """Curvature of a particle set's free surface as the solver sees it (number density eq. 5, eq. 11 flags, with
     params.outermost_surface_rows the outermost particles, the curvature), for tests and tools: a dict of host
     arrays 'free_surface' (bool, the liquid surface rows), 'curvature' [1/m] (each particle's own), 'smoothed'
-    [1/m] (the value sigma kappa / sigma the solver imposes), 'normals', 'outermost', 'contact', 'fitted'.
+    [1/m] (the value sigma kappa / sigma the solver imposes), 'normals', 'outermost', 'contact', 'fitted', and
+    'shift' [m] (the surface-aware shift of params.interface_shifting, zero when that is 0).
 
     Args:
         positions: (N, 3) [m], z = 0 (2D).
@@ -307,6 +340,11 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
         outputs=[smoothed],
         device=device,
     )
+    shift = wp.zeros(n, dtype=wp.vec3, device=device)
+    if params.interface_shifting > 0.0:
+        launch_interface_shift(
+            c, params, lat, pos, kinds_w, free_surface, outermost, out["guess"], neighbors, counts, shift, device
+        )
     wp.synchronize_device(device)
     liquid_surface = free_surface.numpy().astype(bool) & (np.asarray(kinds) == 0)  # the rows sigma kappa reaches
     return {
@@ -317,6 +355,7 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
         "outermost": outermost.numpy().astype(bool),
         "contact": contact.numpy().astype(bool),
         "fitted": fitted.numpy().astype(bool),
+        "shift": shift.numpy().copy(),
     }
 
 
@@ -368,17 +407,26 @@ def static_drop(params, radius: float):
     )
 
 
-def sessile_drop(params, radius: float, *, wall_width: float | None = None):
-    """A 2D half-disc drop of `radius` [m] (contact angle 90 deg) on a flat wall at y = 0, zero gravity: the wall is
+def sessile_drop(params, radius: float, *, wall_width: float | None = None, initial_angle: float = 90.0):
+    """A 2D drop on a flat wall at y = 0, zero gravity: the lattice cells inside a circular cap meeting the wall at
+    initial_angle [deg] (90: the half-disc of `radius` [m]; otherwise the cap of the same area pi R^2 / 2, radius
+    R_c = R sqrt((pi/2) / (theta - sin theta cos theta)), centre at y = -R_c cos theta). The wall is
     ceil(max r_e / l0) lattice layers below y = 0 (the first one `wall`, the rest `dummy`, as the tank scenes), of
     width wall_width (default 8 R), centred under the drop. The contact-angle test (issue 9, item 3)."""
     l0 = params.particle_spacing
-    m = int(math.ceil(radius / l0)) + 1
+    theta = math.radians(initial_angle)
+    if not 0.0 < theta < math.pi:
+        raise ValueError(f"initial_angle = {initial_angle!r}: must lie in (0, 180) deg")
+    cap_radius, centre = radius, 0.0  # the half-disc, exactly
+    if initial_angle != 90.0:
+        cap_radius = radius * math.sqrt(0.5 * math.pi / (theta - math.sin(theta) * math.cos(theta)))
+        centre = -cap_radius * math.cos(theta)
+    m = int(math.ceil((cap_radius + abs(centre)) / l0)) + 1
     ix = (np.arange(-m, m) + 0.5) * l0
     iy = (np.arange(0, m) + 0.5) * l0
     gx, gy = np.meshgrid(ix, iy, indexing="ij")
     xy = np.stack([gx.ravel(), gy.ravel()], axis=1)
-    xy = xy[np.hypot(xy[:, 0], xy[:, 1]) < radius]
+    xy = xy[np.hypot(xy[:, 0], xy[:, 1] - centre) < cap_radius]
     layers = int(math.ceil(max(params.radius_number_density, params.radius_gradient, params.radius_laplacian)))
     half = int(math.ceil((wall_width if wall_width is not None else 8.0 * radius) / (2.0 * l0)))
     wx = (np.arange(-half, half) + 0.5) * l0
