@@ -37,7 +37,21 @@ parser.add_argument("--time-step-max", type=float, default=8e-4)
 parser.add_argument("--out", default="docs/boiling")
 parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] on the rise (0 = off)")
 parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
+parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field on the rise")
 args = parser.parse_args()
+
+
+def set_params(items):
+    """--set KEY=VALUE items as MPSParams fields, typed as the fields are (warp_mps.cli's rules)."""
+    import dataclasses
+
+    from warp_mps import MPSParams
+    from warp_mps.cli import _coerce
+
+    types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
+    kinds = {"float": float, "int": int, "bool": bool, "str": str}
+    return {k: _coerce(k, v, kinds.get(str(types[k]), float)) for k, v in (item.split("=", 1) for item in items)}
+
 
 t0 = time.time()
 run = rise_run(
@@ -51,6 +65,7 @@ run = rise_run(
     frames=6,
     surface_tension=args.surface_tension,
     outermost_surface_rows=args.outermost_rows,
+    changes=set_params(args.set),
 )
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
 t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]
