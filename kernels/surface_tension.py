@@ -325,7 +325,6 @@ def add_laplace_pressure(
 
 @wp.kernel
 def compute_interface_shift(
-    c: SurfaceTensionConstants,
     re: float,
     diffusion: float,
     shift_max: float,

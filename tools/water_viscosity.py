@@ -160,6 +160,7 @@ def main() -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     ncol = 3 if rows else 2
     fig, ax = plt.subplots(1, ncol, figsize=(4.6 * ncol, 3.8))
@@ -167,6 +168,9 @@ def main() -> None:
     ax[0].axhline(1.0, color="k", lw=0.8)
     ax[0].axhline(0.0, color="0.5", lw=0.6)
     ax[0].set_xscale("log")
+    ax[0].set_xticks([2, 3, 5, 10, 20, 50])
+    ax[0].xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax[0].xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax[0].set_xlabel("wavelength / l0 (R = 16 l0)")
     ax[0].set_ylabel("kappa response (measured / exact)")
     ax[0].set_title("curvature transfer function", fontsize=9)

@@ -133,7 +133,6 @@ class SurfaceTensionStage:
         compute_interface_shift) at r^{n+1}, with this step's interface flags and normals (taken at r*)."""
         s = self.solver
         launch_interface_shift(
-            self.constants,
             s.params,
             s.lattice,
             s.positions,
@@ -150,7 +149,7 @@ class SurfaceTensionStage:
 
 
 def launch_interface_shift(
-    c, params, lattice, positions, kinds, free_surface, outermost, normals, neighbors, counts, shift, device
+    params, lattice, positions, kinds, free_surface, outermost, normals, neighbors, counts, shift, device
 ) -> None:
     """shift = the surface-aware Fickian shift of every particle (kernels.surface_tension.compute_interface_shift),
     D = interface_shifting l0^2 / n0, |dr| <= SHIFT_MAX_RATIO l0 (as issue 8's)."""
@@ -159,7 +158,6 @@ def launch_interface_shift(
         KS.compute_interface_shift,
         dim=len(kinds),
         inputs=[
-            c,
             params.radius_number_density * l0,
             params.interface_shifting * l0 * l0 / lattice.n0_number_density,
             SHIFT_MAX_RATIO * l0,
@@ -343,7 +341,7 @@ def interface_curvature(positions: np.ndarray, kinds: np.ndarray, params, *, dev
     shift = wp.zeros(n, dtype=wp.vec3, device=device)
     if params.interface_shifting > 0.0:
         launch_interface_shift(
-            c, params, lat, pos, kinds_w, free_surface, outermost, out["guess"], neighbors, counts, shift, device
+            params, lat, pos, kinds_w, free_surface, outermost, out["guess"], neighbors, counts, shift, device
         )
     wp.synchronize_device(device)
     liquid_surface = free_surface.numpy().astype(bool) & (np.asarray(kinds) == 0)  # the rows sigma kappa reaches
