@@ -229,6 +229,7 @@ BAD_PARAMS = {
     "bubble_stiffness": (0.0, "bubble_stiffness = 0.0: allowed range is (0, 1e+09]"),
     # issue 9 (engineer C)
     "interface_release_time": (-1.0, "interface_release_time = -1.0: allowed range is [0, 1000]"),
+    "interface_shifting": (-0.1, "interface_shifting = -0.1: allowed range is [0, 10]"),
     # issue 5: multigrid preconditioner
     "pressure_preconditioner": ("amg", "pressure_preconditioner = 'amg': allowed values are jacobi, multigrid"),
     "multigrid_cell_ratio": (0.5, "multigrid_cell_ratio = 0.5: allowed range is [1, 4]"),
