@@ -4,6 +4,7 @@ Every module disables adjoint generation: nothing here is differentiated, and co
 about twice as fast without it.
 """
 
+from .boiling import remove_escaped_fluid  # issue 9 (engineer C)
 from .bubbles import apply_pressure_gradient_gas  # issue 9
 from .collision import apply_collisions
 from .constants import DUMMY, FLUID, WALL, MPSConstants
@@ -90,6 +91,7 @@ from .weight import divergence_pair, gradient_pair, weight
 __all__ = [
     "PhaseChangeConstants",  # issue 9 (engineer B)
     "apply_pressure_gradient_gas",
+    "remove_escaped_fluid",  # issue 9 (engineer C)
     "absorb_interface_heat",
     "mirror_ghost_temperature",
     "compute_number_density_row_major",

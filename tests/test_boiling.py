@@ -18,6 +18,7 @@ from warp_mps.boiling import (
 )
 from warp_mps.boiling_analysis import departure, equivalent_radius, run_boiling
 from warp_mps.bubbles import find_voids
+from warp_mps.params import ParameterError
 
 wp.config.log_level = wp.LOG_WARNING
 
@@ -209,3 +210,123 @@ def test_interface_release_time_gives_up_the_fraction_dt_over_tau():
         q = c.heat_capacity * excess * fraction
         assert abs(absorbed.numpy()[0] / q - 1.0) < 1e-5 and abs(latent.numpy()[0] / q - 1.0) < 1e-5
         assert abs(temperature.numpy()[0] - (373.15 + excess * (1.0 - fraction))) < 1e-4
+
+
+# -- issue 9, second slice (engineer C): the balanced start, removal of thrown liquid, r-z mapping, the cycle
+def test_balanced_start_holds_the_laplace_jump_at_the_placed_volume():
+    # BubbleSpec.breathing_excess = sigma / R_0: the first step's vapour mass is
+    # m_v = p_h V_b / (R_v T_sat (1 - dp / K)), so the breathing law p_b = p_h + K (V_eq - V_b) / V_eq gives
+    # p_b - p_h = dp exactly at the measured V_b (float64 host arithmetic: 1e-9 relative); without it p_b is the
+    # hydrostatic pressure of the cut circle's centre (the void then shrinks by dp / K).
+    p = _params()
+    jump = SIGMA / 3.0e-4
+    gas = p.vapour_gas_constant * p.saturation_temperature
+    for balanced in (True, False):
+        s = MPSSolver(build_scene("nucleate_boiling", p, balanced_start=balanced), p, device="cpu")
+        s.step()
+        (b,) = s.bubbles.history[0][1]
+        ident, volume, pressure, centroid, mass, _ = b
+        ph = s.bubbles.hydrostatic_pressure(centroid[1])
+        if balanced:
+            assert abs((pressure - ph) - jump) <= 1e-9 * ph, (pressure - ph, jump)
+            expected = ph * volume / (gas * (1.0 - jump / p.bubble_stiffness))
+            assert abs(mass - expected) <= 1e-9 * expected
+        else:  # m_v from the spec's hydrostatic pressure at the cut circle's centre, not the void's centroid: rho g R_0
+            assert abs(pressure - ph) <= p.density * p.gravity * 3.0e-4, pressure - ph
+    with pytest.raises(ParameterError, match="bubble_stiffness"):
+        build_scene("nucleate_boiling", p.replace(bubble_stiffness=150.0))
+
+
+def test_escaped_liquid_is_removed_with_its_enthalpy_counted():
+    # A fluid particle above the side walls' top - removal_margin l0 leaves (kind INACTIVE, parked) before the step:
+    # count 1, heat rho C_p l0^2 (T_i - T_sat); the others stay. Without the removal it would be outside the domain
+    # once it passed the walls' top (the run's end at 114 C, docs/boiling.md).
+    from warp_mps.boiling import EscapeRemoval
+
+    p = _params()
+    scene = build_scene("nucleate_boiling", p, tank_width=0.002, water_depth=0.002)
+    height = scene.info["removal_height"]
+    fluid = np.flatnonzero(scene.kinds == 0)
+    top = fluid[np.argmax(scene.positions[fluid, 1])]
+    scene.positions[top, 1] = height + 0.5 * p.particle_spacing  # thrown up, still inside the domain
+    s = MPSSolver(scene, p, device="cpu")
+    removal = EscapeRemoval(s)
+    assert removal.apply() == 1 and removal.count == 1
+    kinds = s.kinds.numpy()
+    assert kinds[top] == 3 and (kinds[fluid] == 0).sum() == len(fluid) - 1
+    hc = p.density * p.specific_heat * p.particle_spacing**2
+    t_i = float(scene.temperature[top])
+    assert abs(removal.heat - hc * (t_i - p.saturation_temperature)) <= hc * 1e-4  # float32 T: ulp 3e-5 K
+    assert removal.apply() == 0
+    s.step()  # the parked slot is in no stage: the step runs
+
+
+def test_axisymmetric_mapping_of_known_flux_profiles():
+    # The 2D slice as the meridian plane: E = sum pi |x_k - x_c| Q_k. A uniform flux q0 over |x - x_c| < R sampled at
+    # the cell centres (k + 1/2) h is the midpoint rule of int_0^R 2 pi r q0 dr, exact for the linear integrand:
+    # pi R^2 q0 to round-off. A cone q0 (1 - r/R): the midpoint rule's error for the quadratic integrand
+    # 2 pi q0 (r - r^2 / R) is exactly -R h^2 f'' / 24 = +pi q0 h^2 / 6 above pi R^2 q0 / 3.
+    from warp_mps.boiling_analysis import axisymmetric_heat
+
+    q0, radius, centre = 2.5e4, 3.0e-3, 1.7e-3
+    for cells in (30, 60):
+        h = radius / cells
+        r = (np.arange(cells) + 0.5) * h
+        x = np.concatenate([centre - r, centre + r])
+        uniform = axisymmetric_heat(x, np.full(x.size, q0 * h), centre)
+        assert abs(uniform - math.pi * radius**2 * q0) <= 1e-12 * math.pi * radius**2 * q0
+        rr = np.abs(x - centre)
+        cone = axisymmetric_heat(x, q0 * (1.0 - rr / radius) * h, centre)
+        exact = math.pi * radius**2 * q0 / 3.0 + math.pi * q0 * h**2 / 6.0
+        assert abs(cone - exact) <= 1e-12 * exact
+
+
+def test_cycle_mean_flux_of_a_synthetic_record():
+    # A record with a constant r-z wall heat rate Qdot for t < t_d (touching), off the wall after: E_cycle = E_w +
+    # Qdot t_d, E_w = 2 k dT sqrt(t_w / (pi alpha)) pi R_s^2 (the integral of the half space's k dT / sqrt(pi alpha t),
+    # checked by quadrature), q_s = E_cycle / (pi R_s^2 (t_w + t_d)), q = N_a E_cycle / (t_w + t_d).
+    from scipy.integrate import quad
+
+    from warp_mps.boiling_analysis import boiling_cycle, waiting_heat
+
+    p = _params()
+    alpha = p.thermal_conductivity / (p.density * p.specific_heat)
+    t_w, d_t, r_s, qdot, t_d = 0.7, 14.0, 3.0e-3, 0.4, 0.025
+    e_quad = quad(lambda t: p.thermal_conductivity * d_t / math.sqrt(math.pi * alpha * t), 0.0, t_w)[0]
+    assert abs(waiting_heat(p, d_t, t_w) - e_quad) <= 1e-8 * e_quad
+    times = np.linspace(1e-4, 0.05, 500)
+    touching = times < t_d
+    k = int(np.flatnonzero(~touching)[0])
+    record = dict(
+        times=times,
+        touching=touching,
+        conduction_rz=qdot * times,
+        latent_rz=0.1 * qdot * times,
+        convection_rz=0.5 * qdot * times,
+    )
+    c = boiling_cycle(record, p, waiting_time=t_w, superheat_bulk=d_t, site_radius=r_s)
+    assert c.departed and c.growth_time == times[k]
+    e = e_quad * math.pi * r_s**2 + qdot * times[k]
+    assert abs(c.energy - e) <= 1e-8 * e
+    assert abs(c.site_flux - e / (math.pi * r_s**2 * (t_w + times[k]))) <= 1e-8 * c.site_flux
+    assert abs(c.total_flux(1.0e6) - 1.0e6 * e / (t_w + times[k])) <= 1e-8 * c.total_flux(1.0e6)
+    assert abs(c.latent - 0.1 * qdot * times[k]) <= 1e-12
+    still = boiling_cycle(
+        {**record, "touching": np.ones(500, bool)}, p, waiting_time=t_w, superheat_bulk=d_t, site_radius=r_s
+    )
+    assert not still.departed and still.growth_time == times[-1]
+
+
+def test_boiling_correlations():
+    # Lemmert & Chawla 1977: N_a = (210 dT)^1.805, at 10 K 2100^1.805 = 1.0e6 /m^2 (e^(1.805 ln 2100)). Rohsenow 1952
+    # with water at 100 C (mu 2.82e-4 Pa s, Pr = mu C_p / k = 1.751), C_sf 0.013, n = 1: at 10 K
+    # 2.82e-4 * 2.257e6 * sqrt(9.81 * 957.4 / 0.0589) * (4216 * 10 / (0.013 * 2.257e6 * 1.751))^3 = 1.405e5 W/m^2
+    # (by hand, 4 digits), and cubic in dT.
+    from warp_mps.boiling import boiling_params
+    from warp_mps.boiling_analysis import lemmert_chawla_site_density, rohsenow_heat_flux
+
+    assert abs(lemmert_chawla_site_density(10.0) / math.exp(1.805 * math.log(2100.0)) - 1.0) < 1e-12
+    water = boiling_params(surface_tension=SIGMA)
+    q10 = float(rohsenow_heat_flux(water, 10.0))
+    assert abs(q10 / 1.405e5 - 1.0) < 2e-3, q10
+    assert abs(float(rohsenow_heat_flux(water, 20.0)) / q10 - 8.0) < 1e-12

@@ -27,11 +27,15 @@ parser.add_argument("--frame-dt", type=float, default=2.0e-3)
 parser.add_argument("--spacing", type=float, default=1.0e-4)
 parser.add_argument("--viscosity-factor", type=float, default=30.0)
 parser.add_argument("--release-time-ratio", type=float, default=0.5, help="tau alpha / l0^2 (0: engineer B's rule)")
+parser.add_argument("--land-on-frames", action="store_true", help="steps shortened to land on each frame (advance_to)")
+parser.add_argument("--unbalanced-start", action="store_true", help="balanced_start = False (the first slice's start)")
 parser.add_argument("--out", type=str, required=True, help="pickle of histories and frames")
 args = parser.parse_args()
 
 p = scene_params(args.spacing, viscosity_factor=args.viscosity_factor, release_time_ratio=args.release_time_ratio)
-scene = build_scene("nucleate_boiling", p, wall_temperature=273.15 + args.wall)
+scene = build_scene(
+    "nucleate_boiling", p, wall_temperature=273.15 + args.wall, balanced_start=not args.unbalanced_start
+)
 solver = MPSSolver(scene, p, device="cpu")
 print(
     f"T_w = {args.wall} C, t_w = {scene.info['waiting_time']:.4f} s, layer 2 sqrt(alpha t_w) = "
@@ -41,7 +45,7 @@ print(
 start = time.perf_counter()
 failure = None
 try:
-    h = run_boiling(solver, end_time=args.end_time, frame_dt=args.frame_dt)
+    h = run_boiling(solver, end_time=args.end_time, frame_dt=args.frame_dt, land_on_frames=args.land_on_frames)
 except SimulationDiverged as exc:
     h, failure = exc.history, str(exc)
     print("DIVERGED:", failure)
@@ -74,6 +78,7 @@ print(
     f"mean fluxes over the wall [W/m^2]: latent {a['latent'][-1] / (T * width):.4g}, conduction "
     f"{a['conduction'][-1] / (T * width):.4g}, convection {a['convection'][-1] / (T * width):.4g}"
 )
+print(f"removed above the side walls: {int(a['removed'][-1]) if len(a['removed']) else 0} particles")
 print(f"{len(a['times'])} steps in {wall:.0f} s on the CPU ({1e3 * wall / max(len(a['times']), 1):.1f} ms/step)")
 with open(args.out, "wb") as f:
     info = {k: v for k, v in scene.info.items() if isinstance(v, float | int | tuple)}

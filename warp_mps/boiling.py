@@ -28,6 +28,7 @@ __all__ = [
     "vapour_temperature",
     "waiting_time",
     "fritz_departure_diameter",
+    "EscapeRemoval",
 ]
 
 
@@ -101,6 +102,14 @@ class NucleateBoilingOptions:
     interface_blend: float = 3.0
     """Width / l0 over which the liquid next to the bubble goes from T_sat (the first ring, within l0 of the
     interface) to the conduction profile (`initial_temperature`); 0: the profile up to the interface."""
+    balanced_start: bool = True
+    """True: the placed bubble's vapour mass makes the breathing law hold p_h + sigma / R_0 at its initial volume
+    (BubbleSpec.breathing_excess: the Laplace jump of the cut circle, so the liquid at its surface starts at the
+    hydrostatic pressure); False: p_b = p_h at the first step and the void shrinks by sigma / (R_0 K) (20 % at
+    R_0 = 0.3 mm, K = 1000 Pa) before it grows (issue 9 first slice; docs/boiling.md, "A robust start")."""
+    removal_margin: float = 2.0
+    """Fluid higher than the side walls' top minus removal_margin l0 is removed (EscapeRemoval: a droplet flung from
+    the open surface over the walls would otherwise leave the domain and end the run); 0: no removal."""
 
     def validate(self, params: MPSParams) -> None:
         l0 = params.particle_spacing
@@ -122,6 +131,7 @@ class NucleateBoilingOptions:
             raise ParameterError(
                 f"bubble_radius = {self.bubble_radius!r}: must be >= 2.5 particle spacings ({2.5 * l0:g} m), a void"
             )
+        _check_range("removal_margin", self.removal_margin, 0.0, 0.5 * self.freeboard / l0)
         if self.bulk_temperature > self.wall_temperature:
             raise ParameterError(
                 f"bulk_temperature = {self.bulk_temperature!r}: must be <= wall_temperature = {self.wall_temperature!r}"
@@ -253,7 +263,73 @@ def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
     )
     level = float(tank.info["water_depth"])
     scene = with_bubbles(tank, params, [(centre, o.bubble_radius)], surface_level=level)
+    if o.balanced_start and params.surface_tension > 0.0:
+        jump = (params.dim - 1) * params.surface_tension / o.bubble_radius  # the cut circle's Laplace jump
+        if jump >= params.bubble_stiffness:
+            raise ParameterError(
+                f"bubble_stiffness = {params.bubble_stiffness!r}: must exceed the start's Laplace jump {jump:.4g} Pa "
+                "(balanced_start)"
+            )
+        scene.bubbles = [dataclasses.replace(b, breathing_excess=jump) for b in scene.bubbles]
     scene.name = "nucleate_boiling"
     scene.options = o
-    scene.info = {**scene.info, "boundary_layer": layer, "waiting_time": waiting, "bubble_centre": centre}
+    removal = (
+        o.water_depth + max(o.freeboard, 10 * params.particle_spacing) - o.removal_margin * params.particle_spacing
+    )
+    scene.info = {
+        **scene.info,
+        "boundary_layer": layer,
+        "waiting_time": waiting,
+        "bubble_centre": centre,
+        "removal_height": removal if o.removal_margin > 0.0 else None,
+    }
     return scene
+
+
+class EscapeRemoval:
+    """Removes the fluid that rose above scene.info["removal_height"] (kernels.boiling.remove_escaped_fluid): call
+    `apply()` before each solver.step. The side walls end removal_margin l0 above it and the domain's bounds with
+    them, so a particle is removed before it can pass over a wall (it moves < l0 per step: Courant <= 0.2).
+
+    count: particles removed so far; heat: their enthalpy rho C_p l0^d sum (T_i - T_sat) [J/m], the sensible heat
+    that the phase-change balance (which counts an INACTIVE slot at T_sat) loses with them."""
+
+    def __init__(self, solver):
+        import warp as wp
+
+        self.solver = solver
+        p = solver.params
+        height = solver.scene.info.get("removal_height")
+        self.enabled = height is not None and solver.phase_change is not None
+        self.removal_y = float(height - solver.origin[1]) if height is not None else 0.0
+        self.heat_capacity = p.density * p.specific_heat * p.particle_spacing**p.dim
+        self._count = wp.zeros(1, dtype=wp.int32, device=solver.device)
+        self._temperature = wp.zeros(1, dtype=float, device=solver.device)
+        self.count = 0
+        self.heat = 0.0
+
+    def apply(self) -> int:
+        """Remove this step's escaped fluid; returns how many."""
+        import warp as wp
+
+        from . import kernels as K
+
+        if not self.enabled:
+            return 0
+        s = self.solver
+        c = s.phase_change.constants
+        self._count.zero_()
+        self._temperature.zero_()
+        wp.launch(
+            K.remove_escaped_fluid,
+            dim=s.particle_count,
+            inputs=[self.removal_y, c.park_origin, c.park_pitch],
+            outputs=[s.kinds, s.positions, s.velocities, s.thermal.temperature, self._count, self._temperature],
+            device=s.device,
+        )
+        n = int(self._count.numpy()[0])
+        if n:
+            t_sum = float(self._temperature.numpy()[0])
+            self.heat += self.heat_capacity * (t_sum - n * s.params.saturation_temperature)
+            self.count += n
+        return n

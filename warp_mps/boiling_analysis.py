@@ -15,6 +15,16 @@ correlation, and the heat transfer split into latent heat, conduction and convec
   waiting period's layer 2 sqrt(alpha t_w)) by the particles that cross it (down: negative).
   By eq. 8's antisymmetric pairs, conduction = latent + the rise of the liquid's sensible heat (closed to float32
   round-off: test_boiling).
+- r-z mapping (issue 9 second slice, the paper's "transferred from x-y to r-z coordinates"): the 2D slice is read
+  as the meridian plane of an axisymmetric bubble about the vertical axis x = x_c through the placed bubble, so a
+  heat Q_k [J/m] deposited at x_k is the ring 2 pi r (Q_k / 2) at r = |x_k - x_c| (each side of the axis is half
+  of the meridian plane): E [J] = sum_k pi |x_k - x_c| Q_k (`axisymmetric_heat`). conduction_rz, latent_rz and
+  convection_rz are the three quantities so mapped, per bubble [J]; wall_profile the wall heat per metre of depth
+  binned by x (l0 bins) [J/m].
+- The cycle (`boiling_cycle`): waiting t_w (pure conduction, the scene's initial field, wall heat 2 k dT sqrt(t_w /
+  (pi alpha)) per unit area over the site's area pi R_s^2), growth to departure t_d (the run's r-z wall heat); the
+  mean heat flux of a site q_s = E_cycle / (pi R_s^2 (t_w + t_d)), and the total heat flux with N_a sites per unit
+  area, q = N_a E_cycle / (t_w + t_d) (the paper's "number of bubbles detected in the experiment").
 """
 
 from __future__ import annotations
@@ -27,6 +37,12 @@ import numpy as np
 from .params import MPSParams
 
 __all__ = [
+    "axisymmetric_heat",
+    "boiling_cycle",
+    "lemmert_chawla_site_density",
+    "rohsenow_heat_flux",
+    "waiting_heat",
+    "BoilingCycle",
     "equivalent_radius",
     "touches_wall",
     "departure",
@@ -81,6 +97,10 @@ class WallHeatMeter:
         self.dim = p.dim
 
     def rate(self, solver) -> float:
+        return float(self.profile(solver)[1].sum())
+
+    def profile(self, solver):
+        """(x [m] of the fluid particles near the wall, the heat flow [W/m] each receives from the walls)."""
         from scipy.spatial import cKDTree
 
         x = solver.positions.numpy()[:, : self.dim].astype(np.float64)
@@ -89,14 +109,15 @@ class WallHeatMeter:
         xw = x[self.walls]
         near = fluid[x[fluid, 1] < xw[:, 1].max() + self.radius + 1e-12]
         if near.size == 0:
-            return 0.0
+            return np.zeros(0), np.zeros(0)
         pairs = cKDTree(x[near]).sparse_distance_matrix(cKDTree(xw), self.radius, output_type="coo_matrix")
         r = pairs.data
         ok = r > 0.0
         i, j, r = pairs.row[ok], pairs.col[ok], r[ok]
         w = self.radius / r - 1.0
         t = solver.thermal.temperature.numpy().astype(np.float64)
-        return float(self.scale * np.sum((self.wall_temperature[j] - t[near[i]]) * w))
+        flow = np.bincount(i, weights=self.scale * (self.wall_temperature[j] - t[near[i]]) * w, minlength=near.size)
+        return x[near, 0], flow
 
 
 @dataclass
@@ -116,7 +137,18 @@ class BoilingHistory:
     conduction: list = field(default_factory=list)
     convection: list = field(default_factory=list)
     sensible: list = field(default_factory=list)
-    """Rise of the liquid's sensible heat since t = 0 (= -PhaseChangeStage.energy_balance's 'sensible')."""
+    """Rise of the liquid's sensible heat since t = 0 (= -PhaseChangeStage.energy_balance's 'sensible'; the removed
+    particles' enthalpy above T_sat added back: EscapeRemoval.heat)."""
+    conduction_rz: list = field(default_factory=list)
+    """Cumulative wall heat of the axisymmetric bubble [J] (module docstring, r-z mapping)."""
+    latent_rz: list = field(default_factory=list)
+    """Cumulative latent heat (absorbed at the interface, condensation negative) of the axisymmetric bubble [J]."""
+    convection_rz: list = field(default_factory=list)
+    """Cumulative enthalpy carried up through the plane, axisymmetric [J]."""
+    removed: list = field(default_factory=list)
+    """Particles removed above the side walls so far (warp_mps.boiling.EscapeRemoval)."""
+    wall_profile: list = field(default_factory=list)
+    """Cumulative wall heat per l0 bin of x [J/m] (bin k covers [k l0, (k + 1) l0) of the tank)."""
     frames: list = field(default_factory=list)
     """(time, positions (M, 2), kinds, temperature) snapshots at the frame times."""
 
@@ -124,10 +156,16 @@ class BoilingHistory:
         return {k: np.asarray(v) for k, v in self.__dict__.items() if k != "frames"}
 
 
-def run_boiling(solver, *, end_time: float, frame_dt: float | None = None, on_frame=None) -> BoilingHistory:
+def run_boiling(
+    solver, *, end_time: float, frame_dt: float | None = None, on_frame=None, land_on_frames: bool = False
+) -> BoilingHistory:
     """Step a nucleate_boiling solver to end_time [s], measuring every step (module docstring); frames every
-    frame_dt into history.frames (and on_frame(solver, k) if given). A SimulationDiverged propagates after the
-    history up to it is kept on the exception (`exc.history`)."""
+    frame_dt into history.frames (and on_frame(solver, k) if given). Whole steps at the solver's dt, or with
+    land_on_frames the steps shortened evenly to land on each frame time (MPSSolver.advance_to's sequence). Fluid that
+    rises above scene.info["removal_height"] is removed before each step (warp_mps.boiling.EscapeRemoval; the count is
+    history.removed). A SimulationDiverged propagates after the history up to it is kept on the exception
+    (`exc.history`)."""
+    from .boiling import EscapeRemoval
     from .solver import SimulationDiverged
 
     p = solver.params
@@ -138,8 +176,13 @@ def run_boiling(solver, *, end_time: float, frame_dt: float | None = None, on_fr
     t_b = scene.options.bulk_temperature
     plane = max(scene.info.get("boundary_layer", 0.0), 2.0 * l0)
     meter = WallHeatMeter(solver)
+    removal = EscapeRemoval(solver)
+    axis = float(scene.info.get("bubble_centre", (0.0, 0.0))[0])
+    bins = max(int(round(scene.options.tank_width / l0)), 1)
+    profile = np.zeros(bins)
     h = BoilingHistory()
     conduction = convection = 0.0
+    conduction_rz = latent_rz = convection_rz = 0.0
     y_prev = solver.positions.numpy()[:, 1].copy()
     next_frame = 0.0
     k = 0
@@ -160,18 +203,31 @@ def run_boiling(solver, *, end_time: float, frame_dt: float | None = None, on_fr
     try:
         while solver.time < end_time - 1e-12:
             dt = solver.next_time_step()
-            dt = min(dt, end_time - solver.time) if end_time - solver.time > 0.1 * dt else dt
-            rate = meter.rate(solver)
+            if land_on_frames and frame_dt:
+                remaining = min(next_frame, end_time) - solver.time
+                dt = remaining / math.ceil(remaining / dt - 1e-9)
+            else:
+                dt = min(dt, end_time - solver.time) if end_time - solver.time > 0.1 * dt else dt
+            removal.apply()
+            y_prev = solver.positions.numpy()[:, 1].copy()  # a removed particle is parked: no crossing
+            xq, flow = meter.profile(solver)
             solver.step(dt)
-            conduction += rate * dt
+            conduction += float(flow.sum()) * dt
+            conduction_rz += float(axisymmetric_heat(xq, flow * dt, axis))
+            np.add.at(profile, np.clip((xq / l0).astype(np.int64), 0, bins - 1), flow * dt)
             kinds = solver.kinds.numpy()
-            y = solver.positions.numpy()[:, 1]
+            xy = solver.positions.numpy()
+            y = xy[:, 1]
             t = solver.thermal.temperature.numpy().astype(np.float64)
             fluid = kinds == 0
             up = fluid & (y_prev < plane) & (y >= plane)
             down = fluid & (y_prev >= plane) & (y < plane)
             convection += heat_capacity * float(np.sum(t[up] - t_b) - np.sum(t[down] - t_b))
-            y_prev = y.copy()
+            convection_rz += heat_capacity * float(
+                axisymmetric_heat(xy[up, 0], t[up] - t_b, axis) - axisymmetric_heat(xy[down, 0], t[down] - t_b, axis)
+            )
+            absorbed = solver.phase_change.absorbed.numpy().astype(np.float64)
+            latent_rz += float(axisymmetric_heat(xy[:, 0], absorbed, axis))  # parked slots absorbed nothing
             eb = solver.phase_change.energy_balance(solver)
             bubbles = solver.bubbles.bubbles
             h.times.append(solver.time)
@@ -189,12 +245,125 @@ def run_boiling(solver, *, end_time: float, frame_dt: float | None = None, on_fr
                 h.lowest.append(float("nan"))
                 h.touching.append(False)
             h.latent.append(eb["latent"])
-            h.sensible.append(-eb["sensible"])
+            h.sensible.append(-eb["sensible"] + removal.heat)
             h.conduction.append(conduction)
             h.convection.append(convection)
+            h.conduction_rz.append(conduction_rz)
+            h.latent_rz.append(latent_rz)
+            h.convection_rz.append(convection_rz)
+            h.removed.append(removal.count)
+            h.wall_profile.append(profile.copy())
             if frame_dt and solver.time >= next_frame - 1e-12:
                 frame()
     except SimulationDiverged as exc:
         exc.history = h
         raise
     return h
+
+
+# -- the cycle and Fig. 15 (issue 9, second slice) ------------------------------------------------------------------
+def axisymmetric_heat(x, heat, axis: float):
+    """E [J] of the axisymmetric field whose meridian plane is the 2D slice: sum_k pi |x_k - axis| Q_k, Q_k [J/m]
+    (or [W/m]) at x_k [m] (module docstring). Exact for a uniform flux q0 over |x - axis| < R sampled at the lattice
+    cells' centres: pi R^2 q0 (the midpoint rule of the integral of 2 pi r q0 dr, linear in r)."""
+    x = np.asarray(x, dtype=np.float64)
+    return float(np.sum(math.pi * np.abs(x - axis) * np.asarray(heat, dtype=np.float64)))
+
+
+def waiting_heat(params: MPSParams, superheat_bulk: float, waiting: float) -> float:
+    """Wall heat per unit area [J/m^2] over a waiting period t_w of pure conduction into liquid at rest from a
+    wall raised by dT = T_w - T_b at t = 0: 2 k dT sqrt(t_w / (pi alpha)) (Carslaw & Jaeger 1959, 2.4, the
+    scene's initial field)."""
+    from .thermal import thermal_diffusivity
+
+    return (
+        2.0
+        * params.thermal_conductivity
+        * superheat_bulk
+        * math.sqrt(waiting / (math.pi * thermal_diffusivity(params)))
+    )
+
+
+@dataclass
+class BoilingCycle:
+    """One bubble cycle of a site (boiling_cycle) [s, J, W/m^2]."""
+
+    waiting_time: float
+    growth_time: float
+    """t_d: from placing the bubble to its departure (the run's end if it did not depart)."""
+    departed: bool
+    site_radius: float
+    """R_s: the site's area pi R_s^2 (the tank's half width)."""
+    waiting_heat: float
+    """E_w: the wall heat of the waiting period over the site's area."""
+    conduction: float
+    """The run's r-z wall heat to t_d."""
+    latent: float
+    """The run's r-z latent heat to t_d (net)."""
+    convection: float
+    """The run's r-z enthalpy through the plane to t_d."""
+
+    @property
+    def period(self) -> float:
+        return self.waiting_time + self.growth_time
+
+    @property
+    def energy(self) -> float:
+        """E_cycle = E_w + the growth's wall heat [J]."""
+        return self.waiting_heat + self.conduction
+
+    @property
+    def site_flux(self) -> float:
+        """q_s = E_cycle / (pi R_s^2 (t_w + t_d)) [W/m^2]: a site alone on its area."""
+        return self.energy / (math.pi * self.site_radius**2 * self.period)
+
+    def total_flux(self, site_density: float) -> float:
+        """q = N_a E_cycle / (t_w + t_d) [W/m^2] with N_a sites per m^2 (the paper's bubble count)."""
+        return site_density * self.energy / self.period
+
+
+def boiling_cycle(
+    history: dict,
+    params: MPSParams,
+    *,
+    waiting_time: float,
+    superheat_bulk: float,
+    site_radius: float,
+    end: int | None = None,
+) -> BoilingCycle:
+    """The cycle of a run: history = BoilingHistory.arrays() (times, touching, conduction_rz, latent_rz,
+    convection_rz), the scene's t_w [s] and T_w - T_b [K]; the growth ends at the departure sample (departure) or at
+    `end` (an index), else at the run's last sample."""
+    t = np.asarray(history["times"])
+    k = departure(t, history["touching"]) if end is None else end
+    departed = k is not None and end is None
+    k = len(t) - 1 if k is None else int(k)
+    e_w = waiting_heat(params, superheat_bulk, waiting_time) * math.pi * site_radius**2
+    return BoilingCycle(
+        waiting_time=waiting_time,
+        growth_time=float(t[k]),
+        departed=departed,
+        site_radius=site_radius,
+        waiting_heat=e_w,
+        conduction=float(history["conduction_rz"][k]),
+        latent=float(history["latent_rz"][k]),
+        convection=float(history["convection_rz"][k]),
+    )
+
+
+def lemmert_chawla_site_density(wall_superheat):
+    """N_a = (210 dT_w)^1.805 [sites/m^2], dT_w = T_w - T_sat [K]: Lemmert & Chawla 1977 (Heat Transfer in Boiling,
+    Academic Press, 237-247), in the form of the RPI wall-boiling model (Kurul & Podowski 1990). 10 K: 1.0e6 /m^2."""
+    return (210.0 * np.asarray(wall_superheat, dtype=np.float64)) ** 1.805
+
+
+def rohsenow_heat_flux(params: MPSParams, wall_superheat, c_sf: float = 0.013, n: float = 1.0):
+    """Nucleate pool boiling curve of Rohsenow 1952 (Trans. ASME 74, 969) [W/m^2]:
+    q = mu_l h_fg sqrt(g (rho_l - rho_v) / sigma) (C_p dT_w / (C_sf h_fg Pr^n))^3, n = 1 for water; C_sf = 0.013
+    (water on copper and platinum, Rohsenow's table). Saturated boiling; water at 1 atm: 10 K -> 141 kW/m^2."""
+    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    mu = params.kinematic_viscosity * params.density
+    pr = mu * params.specific_heat / params.thermal_conductivity
+    cap = math.sqrt(params.gravity * (params.density - rho_v) / params.surface_tension)
+    x = params.specific_heat * np.asarray(wall_superheat, dtype=np.float64) / (c_sf * params.latent_heat * pr**n)
+    return mu * params.latent_heat * cap * x**3

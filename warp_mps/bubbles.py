@@ -43,6 +43,11 @@ class BubbleSpec:
     radius: float
     pressure: float
     """Initial absolute pressure p_b [Pa]: with V_b measured at the first step it sets m_v = p_b V_b / (R_v T_sat)."""
+    breathing_excess: float = 0.0
+    """dp [Pa] the breathing law is to hold at the first step's volume (issue 9, engineer C: the Laplace jump
+    sigma / R_0 of a bubble placed in liquid at the hydrostatic pressure): m_v is set so that V_eq = V_b / (1 - dp / K),
+    i.e. p_b = p_h + dp at V_b, instead of V_eq = V_b (p_b = p_h: the void then shrinks until K (V_eq - V_b) / V_eq =
+    sigma / R, a 20 % deficit at R_0 = 0.3 mm, K = 1000 Pa). 0: m_v from `pressure` alone."""
 
 
 @dataclass
@@ -67,6 +72,8 @@ class Bubble:
     """V_eq = m_v R_v T_sat / p_h [m^d]: the ideal gas's volume at the hydrostatic pressure of the centroid."""
     initial_pressure: float | None = None
     """Set for a bubble new this step: m_v is chosen so that p_b is this [Pa] at its measured volume."""
+    initial_excess: float = 0.0
+    """BubbleSpec.breathing_excess of a bubble new this step [Pa]."""
 
 
 @dataclass
@@ -191,6 +198,8 @@ class VapourBubbles:
             ph = self.hydrostatic_pressure(b.centroid[1])
             if b.initial_pressure is not None:
                 b.vapour_mass, b.initial_pressure = b.initial_pressure * b.volume / self.gas, None
+                if b.initial_excess > 0.0:  # V_eq = V_b / (1 - dp / K): the breathing law holds p_h + dp at V_b
+                    b.vapour_mass = ph * b.volume / (self.gas * (1.0 - b.initial_excess / p.bubble_stiffness))
             mass = max(b.vapour_mass, 0.0)  # < 0: the interface rows condensed more than the vapour held
             b.gas_pressure = mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
             v_eq = mass * self.gas / ph
@@ -220,7 +229,9 @@ class VapourBubbles:
                 idx = tuple(np.floor(np.asarray(spec.centre[: self.dim]) / self.cell).astype(np.int64) - lo)
                 k = int(labels[idx]) if all(0 <= i < n for i, n in zip(idx, labels.shape, strict=True)) else 0
                 if k in candidates and k not in new:
-                    new[k] = Bubble(self._new_ident(), 0.0, initial_pressure=spec.pressure)
+                    new[k] = Bubble(
+                        self._new_ident(), 0.0, initial_pressure=spec.pressure, initial_excess=spec.breathing_excess
+                    )
                 else:
                     raise ParameterError(f"bubble at {spec.centre}: no void found there at the first step")
         else:
