@@ -330,3 +330,24 @@ def test_boiling_correlations():
     q10 = float(rohsenow_heat_flux(water, 10.0))
     assert abs(q10 / 1.405e5 - 1.0) < 2e-3, q10
     assert abs(float(rohsenow_heat_flux(water, 20.0)) / q10 - 8.0) < 1e-12
+
+
+def test_sliver_cut_off_a_bubble_keeps_its_vapour_in_the_bubble():
+    # An old bubble of 10 cells whose void is now 6 cells of a bubble (label 1), 2 cells of a hole below the smallest
+    # bubble (label 2, liquid) and 2 cells open to the atmosphere (label 3): by overlap (B's rule) 0.6 / 0.2 / 0.2 of
+    # m_v, the sliver's and the atmosphere's shares vented. bubble_keep_fragment_vapour: the sliver's share goes to
+    # the bubble, 0.75 / 0.25 of m_v (6 : 2 of the cells that are not the sliver); the mass is conserved either way.
+    from warp_mps.bubbles import Bubble, VapourBubbles
+
+    labels = np.zeros((12, 3), np.int64)
+    labels[1:7, 1], labels[7:9, 1], labels[9:11, 1] = 1, 2, 3
+    old = np.argwhere(labels > 0)
+    for keep, bubble_share in ((False, 0.6), (True, 0.75)):
+        vb = VapourBubbles.__new__(VapourBubbles)
+        vb.params = _params(bubble_keep_fragment_vapour=keep)
+        vb._first, vb.vented_mass, vb._next_ident = False, 0.0, 1
+        vb.bubbles = {0: Bubble(0, 1.0e-7, cells=old)}
+        new = vb._carry(labels, np.zeros(2, np.int64), [1], {3})
+        assert set(new) == {1} and new[1].ident == 0
+        assert abs(new[1].vapour_mass - bubble_share * 1.0e-7) < 1e-20
+        assert abs(new[1].vapour_mass + vb.vented_mass - 1.0e-7) < 1e-20

@@ -64,7 +64,8 @@ def scene_params(
 ) -> MPSParams:
     """boiling_params with what the nucleate boiling scene runs with (engineer C, docs/boiling.md): surface tension
     0.0589 N/m, contact angle 45 deg, negative gauge pressures kept (a bubble's concave surface), the liquid viscosity
-    raised viscosity_factor times, and interface_release_time = release_time_ratio l0^2 / alpha (0: B's rule)."""
+    raised viscosity_factor times, interface_release_time = release_time_ratio l0^2 / alpha (0: B's rule), and the
+    vapour of slivers cut off the bubble kept (bubble_keep_fragment_vapour)."""
     base = boiling_params(spacing)
     alpha = base.thermal_conductivity / (base.density * base.specific_heat)
     c = dict(
@@ -73,6 +74,7 @@ def scene_params(
         clamp_negative_pressure=False,
         kinematic_viscosity=viscosity_factor * base.kinematic_viscosity,
         interface_release_time=release_time_ratio * spacing**2 / alpha,
+        bubble_keep_fragment_vapour=True,
     )
     return boiling_params(spacing, **{**c, **changes})
 

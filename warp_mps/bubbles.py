@@ -245,7 +245,12 @@ class VapourBubbles:
                     log.info("bubble %d vanished at t = %.6g s", b.ident, self.solver.time)
                     self.vented_mass += b.vapour_mass
                     continue
-                for k in np.flatnonzero(counts[1:]) + 1:
+                overlap = np.flatnonzero(counts[1:]) + 1
+                if self.params.bubble_keep_fragment_vapour and any(k in candidates for k in overlap):
+                    # slivers (holes below the smallest bubble, liquid) give their share to the bubble's other parts
+                    total = sum(counts[k] for k in overlap if k in candidates or k in atmosphere)
+                    overlap = [k for k in overlap if k in candidates or k in atmosphere]
+                for k in overlap:
                     share = b.vapour_mass * counts[k] / total
                     if k in candidates:
                         shares[k] = shares.get(k, 0.0) + share

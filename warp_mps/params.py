@@ -219,6 +219,13 @@ class MPSParams:
     (T_i - T_sat) / tau, i.e. a fraction min(1, dt / tau) per step (kernels.phase_change); 0 = all at once, the
     particle held at T_sat (engineer B's rule). tau = l0^2 / (2 alpha) is the conduction across the half spacing
     between a particle's centre and the interface (flux 2 k (T_i - T_sat) / l0 per interface length l0)."""
+    # -- issue 9 (engineer C, second slice): vapour kept through l0-scale fragmentation (warp_mps.bubbles). Read only
+    # with 'bubbles'; the default (False) is engineer B's rule.
+    bubble_keep_fragment_vapour: bool = False
+    """True: the part of a bubble's void that became a hole smaller than bubble_minimum_area (a particle crossing a
+    small bubble cuts off a sliver, counted as liquid) gives its share of the vapour to the bubble's other parts
+    instead of venting it; the share that opened into the atmosphere still vents. False: both vent (B's rule). At
+    R = 3 l0 (the nucleate scene's start) such slivers carried away 15 % of the vapour in 2 ms (docs/boiling.md)."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -312,6 +319,10 @@ class MPSParams:
         _check_range("bubble_stiffness", self.bubble_stiffness, 0.0, 1.0e9, open_lo=True)
         # issue 9 (engineer C)
         _check_range("interface_release_time", self.interface_release_time, 0.0, 1.0e3)
+        if not isinstance(self.bubble_keep_fragment_vapour, bool):
+            raise ParameterError(
+                f"bubble_keep_fragment_vapour = {self.bubble_keep_fragment_vapour!r}: must be True or False"
+            )
         # issue 5: multigrid preconditioner
         if self.pressure_preconditioner not in PRESSURE_PRECONDITIONERS:
             raise ParameterError(
