@@ -351,3 +351,16 @@ def test_sliver_cut_off_a_bubble_keeps_its_vapour_in_the_bubble():
         assert set(new) == {1} and new[1].ident == 0
         assert abs(new[1].vapour_mass - bubble_share * 1.0e-7) < 1e-20
         assert abs(new[1].vapour_mass + vb.vented_mass - 1.0e-7) < 1e-20
+
+
+def test_planar_departure_radius_balances_buoyancy_and_the_contact_lines():
+    # pi R^2 (rho_l - rho_v) g = 2 sigma sin(theta) at R_d (per unit depth), rho_v = p_0 / (R_v T_sat) = 0.5883 kg/m^3;
+    # at 45 deg: sqrt(2 * 0.0589 * 0.70711 / (pi * 957.41 * 9.81)) = 1.68 mm.
+    from warp_mps.boiling import planar_departure_radius
+
+    p = _params()
+    r = planar_departure_radius(p, 45.0)
+    rho_v = p.ambient_pressure / (p.vapour_gas_constant * p.saturation_temperature)
+    buoyancy = math.pi * r**2 * (p.density - rho_v) * p.gravity
+    assert abs(buoyancy - 2.0 * SIGMA * math.sin(math.radians(45.0))) < 1e-12
+    assert abs(r - 1.68e-3) < 0.005e-3

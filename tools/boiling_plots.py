@@ -13,29 +13,38 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from warp_mps.boiling_analysis import departure  # noqa: E402
+from warp_mps.boiling import planar_departure_radius, scene_params  # noqa: E402
+from warp_mps.boiling_analysis import base_width, departure  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("runs", nargs="+")
 parser.add_argument("--out", default="docs/boiling")
 parser.add_argument("--frames-of", type=int, default=None, help="index of the run whose frames to draw (110 C)")
+parser.add_argument("--frames-png", default="nucleate_frames.png")
 args = parser.parse_args()
 
 runs = [pickle.load(open(path, "rb")) for path in args.runs]
 runs.sort(key=lambda r: r["args"]["wall"])
 
-fig, ax = plt.subplots(figsize=(6, 4))
+params = scene_params()
+fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
 for r in runs:
     a = r["history"]
-    ax.plot(1e3 * a["times"], 1e3 * a["radius"], label=f"T_w = {r['args']['wall']:g} C")
+    (line,) = ax.plot(1e3 * a["times"], 1e3 * a["radius"], lw=1, label=f"T_w = {r['args']['wall']:g} C")
     k = departure(a["times"], a["touching"])
     if k is not None:
         ax.plot(1e3 * a["times"][k], 1e3 * a["radius"][k], "ko")
-ax.axhline(1e3 * runs[0]["fritz_radius"], color="k", ls="--", lw=0.8, label="Fritz departure radius (45 deg)")
+    base = [(t, base_width(x, kinds, params)) for t, x, kinds, _ in r["frames"]]
+    bx.plot([1e3 * t for t, _ in base], [1e3 * b for _, b in base], "o-", ms=2, lw=1, color=line.get_color())
+ax.axhline(1e3 * runs[0]["fritz_radius"], color="k", ls="--", lw=0.8, label="Fritz departure radius (45 deg, 3D)")
+ax.axhline(1e3 * planar_departure_radius(params, 45.0), color="k", ls=":", lw=0.8, label="2D force balance (45 deg)")
 ax.set_xlabel("t [ms]")
 ax.set_ylabel("equivalent radius sqrt(V_b / pi) [mm]")
 ax.set_title("nucleate boiling scene, bulk 96 C (dots: departure)")
-ax.legend(fontsize=8)
+ax.legend(fontsize=7)
+bx.set_xlabel("t [ms]")
+bx.set_ylabel("width of the bubble's foot on the wall [mm]")
+bx.set_title("foot (void below y = l0/2), every frame")
 fig.tight_layout()
 fig.savefig(f"{args.out}/nucleate_radius.png", dpi=120)
 
@@ -52,7 +61,8 @@ ax.legend(fontsize=8)
 fig.tight_layout()
 fig.savefig(f"{args.out}/nucleate_heat_split.png", dpi=120)
 
-pick = args.frames_of if args.frames_of is not None else [r["args"]["wall"] for r in runs].index(110.0)
+walls = [r["args"]["wall"] for r in runs]
+pick = args.frames_of if args.frames_of is not None else (walls.index(110.0) if 110.0 in walls else 0)
 frames = runs[pick]["frames"]
 sel = np.linspace(0, len(frames) - 1, 8).round().astype(int)
 fig, axs = plt.subplots(2, 4, figsize=(10, 8.6))
@@ -69,5 +79,5 @@ for ax, i in zip(axs.ravel(), sel, strict=True):
     ax.set_yticks([])
 fig.suptitle(f"T_w = {runs[pick]['args']['wall']:g} C, bulk 96 C: particles coloured by T (96-110 C)")
 fig.tight_layout()
-fig.savefig(f"{args.out}/nucleate_frames.png", dpi=75)
+fig.savefig(f"{args.out}/{args.frames_png}", dpi=75)
 print("wrote", f"{args.out}/nucleate_radius.png, nucleate_heat_split.png, nucleate_frames.png")

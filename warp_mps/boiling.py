@@ -28,6 +28,7 @@ __all__ = [
     "vapour_temperature",
     "waiting_time",
     "fritz_departure_diameter",
+    "planar_departure_radius",
     "EscapeRemoval",
 ]
 
@@ -215,6 +216,17 @@ def fritz_departure_diameter(params: MPSParams, contact_angle: float) -> float:
     vapour at p_0 and T_sat. Water at 1 atm, 45 deg: D_d = 2.34 mm, a departure radius of 1.17 mm."""
     rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
     return 0.0208 * contact_angle * math.sqrt(params.surface_tension / (params.gravity * (params.density - rho_v)))
+
+
+def planar_departure_radius(params: MPSParams, contact_angle: float) -> float:
+    """R_d [m] of a 2D (planar) bubble at which its buoyancy per unit depth, pi R^2 (rho_l - rho_v) g, equals the
+    surface tension's pull at its two contact lines, 2 sigma sin(theta) (theta in degrees, in the liquid): Fritz's
+    force balance taken in the plane, where buoyancy grows as R^2 (not R^3) against a contact force that does not
+    grow with the base. Water at 1 atm, 45 deg: 1.68 mm (Fritz's 3D radius: 1.17 mm). The Laplace pressure on the
+    base is left out (it presses the bubble onto the wall): an estimate of the order, not a correlation."""
+    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    pull = 2.0 * params.surface_tension * math.sin(math.radians(contact_angle))
+    return math.sqrt(pull / (math.pi * (params.density - rho_v) * params.gravity))
 
 
 def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):

@@ -38,6 +38,7 @@ from .params import MPSParams
 
 __all__ = [
     "axisymmetric_heat",
+    "base_width",
     "boiling_cycle",
     "lemmert_chawla_site_density",
     "rohsenow_heat_flux",
@@ -367,3 +368,19 @@ def rohsenow_heat_flux(params: MPSParams, wall_superheat, c_sf: float = 0.013, n
     cap = math.sqrt(params.gravity * (params.density - rho_v) / params.surface_tension)
     x = params.specific_heat * np.asarray(wall_superheat, dtype=np.float64) / (c_sf * params.latent_heat * pr**n)
     return mu * params.latent_heat * cap * x**3
+
+
+def base_width(positions, kinds, params: MPSParams) -> float:
+    """Width [m] of the largest bubble's foot on the wall: the x extent of its void cells below the first liquid
+    row's centres (y < l0/2, touches_wall), 0 when it is off the wall; nan without a bubble (2D)."""
+    from .bubbles import INACTIVE, find_voids
+
+    x = np.asarray(positions, dtype=np.float64)[np.asarray(kinds) != INACTIVE]
+    voids = find_voids(x, params)
+    if not voids.bubbles:
+        return float("nan")
+    big = max(voids.bubbles, key=lambda k: voids.volumes[k])
+    cells = voids.cells[big]
+    cell = params.bubble_cell_ratio * params.particle_spacing
+    low = cells[(cells[:, 1] * cell) < 0.5 * params.particle_spacing]
+    return float((low[:, 0].max() - low[:, 0].min() + 1) * cell) if len(low) else 0.0

@@ -1,0 +1,115 @@
+"""The paper's Fig. 15 for the nucleate boiling scene (issue 9, engineer C; docs/boiling.md, "Heat transfer against
+superheat"): the total heat flux of a boiling cycle against the wall superheat, with Rohsenow's boiling curve, and the
+cycle's split into latent heat, convection and conduction, from tools/boiling_run.py's runs.
+
+    PYTHONPATH=$PWD python tools/boiling_fig15.py /tmp/s4b/boil106.pkl /tmp/s4b/boil110.pkl /tmp/s4b/boil114.pkl
+
+The cycle (warp_mps.boiling_analysis.boiling_cycle): waiting t_w (Han & Griffith's criterion, pure conduction) plus
+growth to departure t_d (or to the run's end when the bubble did not depart: marked open); the 2D slice mapped to an
+axisymmetric bubble about its axis (r-z); a site's area pi R_s^2 with R_s the tank's half width (3 mm). The total
+heat flux q = N_a E_cycle / (t_w + t_d) with N_a of Lemmert & Chawla 1977; q_s = E_cycle / (pi R_s^2 (t_w + t_d)) a
+site alone on its area.
+"""
+
+import argparse
+import pickle
+
+import matplotlib
+import numpy as np
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from warp_mps.boiling import boiling_params  # noqa: E402
+from warp_mps.boiling_analysis import (  # noqa: E402
+    boiling_cycle,
+    lemmert_chawla_site_density,
+    rohsenow_heat_flux,
+)
+
+parser = argparse.ArgumentParser()
+parser.add_argument("runs", nargs="+")
+parser.add_argument("--out", default="docs/boiling")
+parser.add_argument("--bulk", type=float, default=96.0, help="T_b [C] of the runs")
+parser.add_argument("--site-radius", type=float, default=3.0e-3, help="R_s [m]")
+args = parser.parse_args()
+
+water = boiling_params(surface_tension=0.0589)  # water's own properties (the correlations), not the scene's x30
+runs = sorted((pickle.load(open(path, "rb")) for path in args.runs), key=lambda r: r["args"]["wall"])
+rows = []
+for r in runs:
+    wall = r["args"]["wall"]
+    c = boiling_cycle(
+        r["history"],
+        water,
+        waiting_time=r["info"]["waiting_time"],
+        superheat_bulk=wall - args.bulk,
+        site_radius=args.site_radius,
+    )
+    n_a = float(lemmert_chawla_site_density(wall - 100.0))
+    area = np.pi * args.site_radius**2
+    rows.append((wall - 100.0, c, n_a))
+    print(
+        f"T_w = {wall:g} C: t_w = {c.waiting_time:.3f} s, t_d = {1e3 * c.growth_time:.1f} ms "
+        f"({'departed' if c.departed else 'no departure: to the run end'}); per cycle [mJ]: waiting conduction "
+        f"{1e3 * c.waiting_heat:.3f}, growth wall heat {1e3 * c.conduction:.3f}, latent {1e3 * c.latent:.3f}, "
+        f"convection {1e3 * c.convection:.3f}; q_s = {1e-3 * c.site_flux:.2f} kW/m^2, N_a = {n_a:.3g} /m^2 "
+        f"(N_a pi R_s^2 = {n_a * area:.1f}), q = N_a E / t_c = {1e-3 * c.total_flux(n_a):.1f} kW/m^2, Rohsenow "
+        f"{1e-3 * float(rohsenow_heat_flux(water, wall - 100.0)):.1f} kW/m^2"
+    )
+
+dt = np.array([row[0] for row in rows])
+done = np.array([row[1].departed for row in rows])
+q = np.array([row[1].total_flux(row[2]) for row in rows])
+qs = np.array([row[1].site_flux for row in rows])
+line = np.linspace(max(dt.min() - 1.0, 0.5), dt.max() + 1.0, 100)
+
+fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+ax = axs[0]
+for c_sf, style in ((0.013, "-"), (0.0068, ":")):
+    ax.plot(
+        line,
+        1e-3 * rohsenow_heat_flux(water, line, c_sf=c_sf),
+        "k" + style,
+        lw=1,
+        label=f"Rohsenow 1952, C_sf = {c_sf}",
+    )
+ax.plot(dt[done], 1e-3 * q[done], "ro", label="scene: N_a E_cycle / t_cycle (Lemmert & Chawla N_a)")
+ax.plot(dt[~done], 1e-3 * q[~done], "ro", mfc="none", label="  (no departure: cycle to the run's end)")
+ax.plot(dt[done], 1e-3 * qs[done], "bs", label="scene: one site on pi R_s^2 (R_s = 3 mm)")
+ax.plot(dt[~done], 1e-3 * qs[~done], "bs", mfc="none")
+ax.set_yscale("log")
+ax.set_xlabel("wall superheat T_w - T_sat [K] (bulk 96 C)")
+ax.set_ylabel("total heat flux [kW/m^2]")
+ax.set_title("heat transfer against superheat (cf. the paper's Fig. 15)")
+ax.legend(fontsize=7)
+
+ax = axs[1]
+width = 0.6
+for i, (d, c, _n) in enumerate(rows):
+    per = 1.0 / (np.pi * args.site_radius**2 * c.period) * 1e-3  # J -> kW/m^2 over the cycle
+    rest = c.energy - c.latent - c.convection
+    parts = [
+        ("latent", c.latent, "tab:red"),
+        ("convection", c.convection, "tab:green"),
+        ("conduction (held near the wall)", rest, "tab:blue"),
+    ]
+    bottom = 0.0
+    for name, e, color in parts:
+        ax.bar(
+            d,
+            e * per,
+            width,
+            bottom=bottom,
+            color=color,
+            label=name if i == 0 else None,
+            hatch=None if c.departed else "//",
+        )
+        bottom += e * per
+ax.set_xlabel("wall superheat T_w - T_sat [K]")
+ax.set_ylabel("cycle-mean flux of a site [kW/m^2]")
+ax.set_title("split of a cycle's wall heat (hatched: no departure)")
+ax.legend(fontsize=7)
+fig.tight_layout()
+fig.savefig(f"{args.out}/nucleate_fig15.png", dpi=110)
+print("wrote", f"{args.out}/nucleate_fig15.png")
