@@ -29,10 +29,16 @@ parser.add_argument("--viscosity-factor", type=float, default=30.0)
 parser.add_argument("--release-time-ratio", type=float, default=0.5, help="tau alpha / l0^2 (0: engineer B's rule)")
 parser.add_argument("--land-on-frames", action="store_true", help="steps shortened to land on each frame (advance_to)")
 parser.add_argument("--unbalanced-start", action="store_true", help="balanced_start = False (the first slice's start)")
+parser.add_argument("--vent-fragments", action="store_true", help="bubble_keep_fragment_vapour = False (B's rule)")
 parser.add_argument("--out", type=str, required=True, help="pickle of histories and frames")
 args = parser.parse_args()
 
-p = scene_params(args.spacing, viscosity_factor=args.viscosity_factor, release_time_ratio=args.release_time_ratio)
+p = scene_params(
+    args.spacing,
+    viscosity_factor=args.viscosity_factor,
+    release_time_ratio=args.release_time_ratio,
+    bubble_keep_fragment_vapour=not args.vent_fragments,
+)
 scene = build_scene(
     "nucleate_boiling", p, wall_temperature=273.15 + args.wall, balanced_start=not args.unbalanced_start
 )

@@ -38,11 +38,16 @@ print(
     f"{rel.max():+.1%}, rms {np.sqrt(np.mean(rel**2)):.1%}"
 )
 fig, ax = plt.subplots(figsize=(6, 4))
-ax.plot(1e3 * a["times"], 1e3 * a["radius"], lw=1, label=f"whole steps ({len(a['times'])} steps)")
-ax.plot(1e3 * b["times"], 1e3 * b["radius"], lw=1, label=f"steps landing on 2 ms frames ({len(b['times'])} steps)")
+ax.plot(1e3 * a["times"], 1e3 * a["radius"], lw=1, label=f"whole steps ({int(np.sum(a['times'] <= end + 1e-9))} steps)")
+ax.plot(
+    1e3 * b["times"],
+    1e3 * b["radius"],
+    lw=1,
+    label=f"steps landing on 2 ms frames ({int(np.sum(b['times'] <= end + 1e-9))} steps)",
+)
 ax.set_xlim(0, 1e3 * end)
 ax.set_xlabel("t [ms]")
-ax.set_ylabel("equivalent radius [mm]")
+ax.set_ylabel("equivalent radius of the largest void [mm]")
 ax.set_title("T_w = 110 C, balanced start: two step sequences")
 ax.legend(fontsize=8)
 fig.tight_layout()
