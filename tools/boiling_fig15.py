@@ -64,7 +64,7 @@ q = np.array([row[1].total_flux(row[2]) for row in rows])
 qs = np.array([row[1].site_flux for row in rows])
 line = np.linspace(max(dt.min() - 1.0, 0.5), dt.max() + 1.0, 100)
 
-fig, axs = plt.subplots(1, 2, figsize=(11, 4.2))
+fig, axs = plt.subplots(1, 3, figsize=(15, 4.4))
 ax = axs[0]
 for c_sf, style in ((0.013, "-"), (0.0068, ":")):
     ax.plot(
@@ -74,15 +74,20 @@ for c_sf, style in ((0.013, "-"), (0.0068, ":")):
         lw=1,
         label=f"Rohsenow 1952, C_sf = {c_sf}",
     )
-ax.plot(dt[done], 1e-3 * q[done], "ro", label="scene: N_a E_cycle / t_cycle (Lemmert & Chawla N_a)")
-ax.plot(dt[~done], 1e-3 * q[~done], "ro", mfc="none", label="  (no departure: cycle to the run's end)")
-ax.plot(dt[done], 1e-3 * qs[done], "bs", label="scene: one site on pi R_s^2 (R_s = 3 mm)")
-ax.plot(dt[~done], 1e-3 * qs[~done], "bs", mfc="none")
+for sel, fill, note in ((done, None, "departed"), (~done, "none", "no departure: cycle to the run's end")):
+    if sel.any():
+        ax.plot(
+            dt[sel], 1e-3 * q[sel], "ro", ms=7, mfc=fill, label=f"N_a E_cycle / t_cycle, Lemmert & Chawla N_a ({note})"
+        )
+        ax.plot(
+            dt[sel], 1e-3 * qs[sel], "bs", ms=7, mfc=fill, label=f"E_cycle / (pi R_s^2 t_cycle), R_s = 3 mm ({note})"
+        )
 ax.set_yscale("log")
 ax.set_xlabel("wall superheat T_w - T_sat [K] (bulk 96 C)")
 ax.set_ylabel("total heat flux [kW/m^2]")
 ax.set_title("heat transfer against superheat (cf. the paper's Fig. 15)")
-ax.legend(fontsize=7)
+ax.set_ylim(5.0, 2.0e4)
+ax.legend(fontsize=6.5, loc="upper left")
 
 ax = axs[1]
 width = 0.6
@@ -90,26 +95,34 @@ for i, (d, c, _n) in enumerate(rows):
     per = 1.0 / (np.pi * args.site_radius**2 * c.period) * 1e-3  # J -> kW/m^2 over the cycle
     rest = c.energy - c.latent - c.convection
     parts = [
-        ("latent", c.latent, "tab:red"),
-        ("convection", c.convection, "tab:green"),
-        ("conduction (held near the wall)", rest, "tab:blue"),
+        ("latent (to t_d)", c.latent, "tab:red"),
+        ("convection (through the layer's top, to t_d)", c.convection, "tab:green"),
+        ("conduction (the rest: held in the layer)", rest, "tab:blue"),
     ]
     bottom = 0.0
     for name, e, color in parts:
-        ax.bar(
-            d,
-            e * per,
-            width,
-            bottom=bottom,
-            color=color,
-            label=name if i == 0 else None,
-            hatch=None if c.departed else "//",
-        )
+        hatch = None if c.departed else "//"
+        ax.bar(d, e * per, width, bottom=bottom, color=color, label=name if i == 0 else None, hatch=hatch)
         bottom += e * per
 ax.set_xlabel("wall superheat T_w - T_sat [K]")
 ax.set_ylabel("cycle-mean flux of a site [kW/m^2]")
-ax.set_title("split of a cycle's wall heat (hatched: no departure)")
+ax.set_title("a cycle's wall heat E_cycle, split (hatched: no departure)")
+ax.legend(fontsize=7)
+
+ax = axs[2]
+growth = {k: [] for k in ("wall", "latent", "convection")}
+for _d, c, _n in rows:
+    per = 1.0 / (np.pi * args.site_radius**2 * c.growth_time) * 1e-3
+    growth["wall"].append(c.conduction * per)
+    growth["latent"].append(c.latent * per)
+    growth["convection"].append(c.convection * per)
+ax.plot(dt, growth["wall"], "o-", color="tab:blue", label="wall heat (conduction, eq. 3)")
+ax.plot(dt, growth["latent"], "o-", color="tab:red", label="latent (net evaporation)")
+ax.plot(dt, growth["convection"], "o-", color="tab:green", label="convection (enthalpy through the layer's top)")
+ax.set_xlabel("wall superheat T_w - T_sat [K]")
+ax.set_ylabel("mean over the growth time, r-z, per pi R_s^2 [kW/m^2]")
+ax.set_title("the growth period alone (the run)")
 ax.legend(fontsize=7)
 fig.tight_layout()
-fig.savefig(f"{args.out}/nucleate_fig15.png", dpi=110)
+fig.savefig(f"{args.out}/nucleate_fig15.png", dpi=100)
 print("wrote", f"{args.out}/nucleate_fig15.png")
