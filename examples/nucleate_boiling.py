@@ -16,7 +16,7 @@ import os
 import warp as wp
 
 import warp_mps
-from warp_mps.boiling import scene_params
+from warp_mps.boiling import EscapeRemoval, scene_params
 from warp_mps.outputs import FrameOutputs
 from warp_mps.run import play_example
 from warp_mps.scenes import build_scene
@@ -41,6 +41,7 @@ class Example:
         self.params = scene_params(depth / resolution, viscosity_factor=viscosity_factor)
         self.scene = build_scene("nucleate_boiling", self.params, **scene_options)
         self.solver = warp_mps.MPSSolver(self.scene, self.params)
+        self.removal = EscapeRemoval(self.solver)  # liquid thrown above the side walls leaves (docs/boiling.md)
         self.sim_time = 0.0
         # USD stage (the example's renderer), optional HDF5 frames and PNG images
         self.outputs = FrameOutputs(self.solver, fps=fps, h5=h5_path, usd=stage_path)
@@ -56,6 +57,7 @@ class Example:
         stepped so, the run is tools/boiling_run.py's, step for step)."""
         target = (self.frame + 1) * self.frame_dt
         while self.solver.time < target - 1e-12:
+            self.removal.apply()
             stats = self.solver.step()
         self.sim_time = self.solver.time
         self.frame += 1
@@ -64,7 +66,7 @@ class Example:
             r = max((math.sqrt(b.volume / math.pi) for b in bubbles), default=0.0)
             print(
                 f"frame {self.frame}: t = {1e3 * self.sim_time:.1f} ms, R_eq = {1e3 * r:.3f} mm, "
-                f"CG {stats.cg_iterations} it"
+                f"CG {stats.cg_iterations} it, removed above the walls {self.removal.count}"
             )
 
     def render(self):
