@@ -111,6 +111,9 @@ def test_departure_is_the_last_time_the_bubble_leaves_the_wall():
     assert departure(t, [True, True, False, True, True, False, False, False]) == 5
     assert departure(t, [True] * 8) is None
     assert departure(t, [False] * 8) is None
+    # off the wall only in the last samples: not seen to depart unless that lasts `hold`
+    assert departure(t, [True, True, False, True, True, False, False, False], hold=t[7] - t[5]) == 5
+    assert departure(t, [True, True, False, True, True, False, False, False], hold=1.01 * (t[7] - t[5])) is None
 
 
 def test_contact_angle_only_at_the_heated_wall():

@@ -14,7 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from warp_mps.boiling import planar_departure_radius, scene_params  # noqa: E402
-from warp_mps.boiling_analysis import base_width, departure  # noqa: E402
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, base_width, departure  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("runs", nargs="+")
@@ -31,7 +31,7 @@ fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
 for r in runs:
     a = r["history"]
     (line,) = ax.plot(1e3 * a["times"], 1e3 * a["radius"], lw=1, label=f"T_w = {r['args']['wall']:g} C")
-    k = departure(a["times"], a["touching"])
+    k = departure(a["times"], a["touching"], hold=DEPARTURE_HOLD)
     if k is not None:
         ax.plot(1e3 * a["times"][k], 1e3 * a["radius"][k], "ko")
     base = [(t, base_width(x, kinds, params)) for t, x, kinds, _ in r["frames"]]

@@ -15,7 +15,7 @@ import warp as wp
 
 from warp_mps import MPSSolver, build_scene
 from warp_mps.boiling import fritz_departure_diameter, scene_params
-from warp_mps.boiling_analysis import departure, run_boiling
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, run_boiling
 from warp_mps.solver import SimulationDiverged
 
 wp.config.log_level = wp.LOG_WARNING
@@ -65,7 +65,7 @@ for t_print in np.arange(0.005, args.end_time + 1e-9, 0.005):
             f"{1e3 * a['centroid'][k][1]:.3f} mm, touching {bool(a['touching'][k])}, bubbles {a['count'][k]}"
         )
 fritz = 0.5 * fritz_departure_diameter(p, 45.0)
-k = departure(a["times"], a["touching"])
+k = departure(a["times"], a["touching"], hold=DEPARTURE_HOLD)
 if k is None:
     print(f"no departure by t = {1e3 * a['times'][-1]:.1f} ms (Fritz: R_d = {1e3 * fritz:.3f} mm)")
 else:

@@ -37,6 +37,7 @@ import numpy as np
 from .params import MPSParams
 
 __all__ = [
+    "DEPARTURE_HOLD",
     "axisymmetric_heat",
     "base_width",
     "boiling_cycle",
@@ -64,13 +65,16 @@ def touches_wall(lowest_cell_bottom: float, spacing: float) -> bool:
     return lowest_cell_bottom < 0.5 * spacing
 
 
-def departure(times, touching) -> int | None:
+def departure(times, touching, *, hold: float = 0.0) -> int | None:
     """Index of the first sample of the final stretch off the wall (touching False to the end after having been
-    True), None if the bubble still touches at the end or never did."""
+    True), None if the bubble still touches at the end or never did, or if that stretch lasts less than hold [s]
+    (a bubble seen off the wall in the run's last samples only has not been seen to depart)."""
     t = np.asarray(touching, dtype=bool)
     if len(t) == 0 or t[-1] or not t.any():
         return None
-    return int(np.flatnonzero(t)[-1] + 1)
+    k = int(np.flatnonzero(t)[-1] + 1)
+    times = np.asarray(times, dtype=np.float64)
+    return k if times[-1] - times[k] >= hold else None
 
 
 class WallHeatMeter:
@@ -323,6 +327,10 @@ class BoilingCycle:
         return site_density * self.energy / self.period
 
 
+DEPARTURE_HOLD = 2.0e-3
+"""A departure counts when the bubble stays off the wall for at least this long [s] to the run's end (tools)."""
+
+
 def boiling_cycle(
     history: dict,
     params: MPSParams,
@@ -333,10 +341,10 @@ def boiling_cycle(
     end: int | None = None,
 ) -> BoilingCycle:
     """The cycle of a run: history = BoilingHistory.arrays() (times, touching, conduction_rz, latent_rz,
-    convection_rz), the scene's t_w [s] and T_w - T_b [K]; the growth ends at the departure sample (departure) or at
-    `end` (an index), else at the run's last sample."""
+    convection_rz), the scene's t_w [s] and T_w - T_b [K]; the growth ends at the departure sample (departure, off the
+    wall for DEPARTURE_HOLD to the end) or at `end` (an index), else at the run's last sample."""
     t = np.asarray(history["times"])
-    k = departure(t, history["touching"]) if end is None else end
+    k = departure(t, history["touching"], hold=DEPARTURE_HOLD) if end is None else end
     departed = k is not None and end is None
     k = len(t) - 1 if k is None else int(k)
     e_w = waiting_heat(params, superheat_bulk, waiting_time) * math.pi * site_radius**2
