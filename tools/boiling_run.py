@@ -29,6 +29,7 @@ parser.add_argument("--viscosity-factor", type=float, default=30.0)
 parser.add_argument("--release-time-ratio", type=float, default=0.5, help="tau alpha / l0^2 (0: engineer B's rule)")
 parser.add_argument("--land-on-frames", action="store_true", help="steps shortened to land on each frame (advance_to)")
 parser.add_argument("--unbalanced-start", action="store_true", help="balanced_start = False (the first slice's start)")
+parser.add_argument("--contact-angle", type=float, default=45.0, help="[deg], in the liquid (the paper's: 45)")
 parser.add_argument("--vent-fragments", action="store_true", help="bubble_keep_fragment_vapour = False (B's rule)")
 parser.add_argument("--out", type=str, required=True, help="pickle of histories and frames")
 args = parser.parse_args()
@@ -38,9 +39,14 @@ p = scene_params(
     viscosity_factor=args.viscosity_factor,
     release_time_ratio=args.release_time_ratio,
     bubble_keep_fragment_vapour=not args.vent_fragments,
+    contact_angle=args.contact_angle,
 )
 scene = build_scene(
-    "nucleate_boiling", p, wall_temperature=273.15 + args.wall, balanced_start=not args.unbalanced_start
+    "nucleate_boiling",
+    p,
+    wall_temperature=273.15 + args.wall,
+    balanced_start=not args.unbalanced_start,
+    contact_angle=args.contact_angle,
 )
 solver = MPSSolver(scene, p, device="cpu")
 print(
@@ -64,7 +70,7 @@ for t_print in np.arange(0.005, args.end_time + 1e-9, 0.005):
             f"t = {1e3 * a['times'][k]:5.1f} ms: R_eq = {1e3 * a['radius'][k]:.3f} mm, centroid y = "
             f"{1e3 * a['centroid'][k][1]:.3f} mm, touching {bool(a['touching'][k])}, bubbles {a['count'][k]}"
         )
-fritz = 0.5 * fritz_departure_diameter(p, 45.0)
+fritz = 0.5 * fritz_departure_diameter(p, args.contact_angle)
 k = departure(a["times"], a["touching"], hold=DEPARTURE_HOLD)
 if k is None:
     print(f"no departure by t = {1e3 * a['times'][-1]:.1f} ms (Fritz: R_d = {1e3 * fritz:.3f} mm)")
