@@ -5,7 +5,7 @@ cycle's split into latent heat, convection and conduction, from tools/boiling_ru
     PYTHONPATH=$PWD python tools/boiling_fig15.py /tmp/s4b/boil106.pkl /tmp/s4b/boil110.pkl /tmp/s4b/boil114.pkl
 
 The cycle (warp_mps.boiling_analysis.boiling_cycle): waiting t_w (Han & Griffith's criterion, pure conduction) plus
-growth to departure t_d (or to the run's end when the bubble did not depart: marked open); the 2D slice mapped to an
+growth to departure t_d (or t_d = --growth-end, 80 ms, when the bubble did not depart: marked open); the 2D slice mapped to an
 axisymmetric bubble about its axis (r-z); a site's area pi R_s^2 with R_s the tank's half width (3 mm). The total
 heat flux q = N_a E_cycle / (t_w + t_d) with N_a of Lemmert & Chawla 1977; q_s = E_cycle / (pi R_s^2 (t_w + t_d)) a
 site alone on its area.
@@ -22,7 +22,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from warp_mps.boiling import boiling_params  # noqa: E402
 from warp_mps.boiling_analysis import (  # noqa: E402
+    DEPARTURE_HOLD,
     boiling_cycle,
+    departure,
     lemmert_chawla_site_density,
     rohsenow_heat_flux,
 )
@@ -32,6 +34,9 @@ parser.add_argument("runs", nargs="+")
 parser.add_argument("--out", default="docs/boiling")
 parser.add_argument("--bulk", type=float, default=96.0, help="T_b [C] of the runs")
 parser.add_argument("--site-radius", type=float, default=3.0e-3, help="R_s [m]")
+parser.add_argument(
+    "--growth-end", type=float, default=0.08, help="t_d [s] of a run whose bubble did not depart (the same for all)"
+)
 args = parser.parse_args()
 
 water = boiling_params(surface_tension=0.0589)  # water's own properties (the correlations), not the scene's x30
@@ -39,19 +44,23 @@ runs = sorted((pickle.load(open(path, "rb")) for path in args.runs), key=lambda 
 rows = []
 for r in runs:
     wall = r["args"]["wall"]
+    h = r["history"]
+    gone = departure(h["times"], h["touching"], hold=DEPARTURE_HOLD)
+    end = None if gone is not None else int(np.searchsorted(h["times"], args.growth_end - 1e-9))
     c = boiling_cycle(
-        r["history"],
+        h,
         water,
         waiting_time=r["info"]["waiting_time"],
         superheat_bulk=wall - args.bulk,
         site_radius=args.site_radius,
+        end=end,
     )
     n_a = float(lemmert_chawla_site_density(wall - 100.0))
     area = np.pi * args.site_radius**2
     rows.append((wall - 100.0, c, n_a))
     print(
         f"T_w = {wall:g} C: t_w = {c.waiting_time:.3f} s, t_d = {1e3 * c.growth_time:.1f} ms "
-        f"({'departed' if c.departed else 'no departure: to the run end'}); per cycle [mJ]: waiting conduction "
+        f"({'departed' if c.departed else 'no departure: growth window'}); per cycle [mJ]: waiting conduction "
         f"{1e3 * c.waiting_heat:.3f}, growth wall heat {1e3 * c.conduction:.3f}, latent {1e3 * c.latent:.3f}, "
         f"convection {1e3 * c.convection:.3f}; q_s = {1e-3 * c.site_flux:.2f} kW/m^2, N_a = {n_a:.3g} /m^2 "
         f"(N_a pi R_s^2 = {n_a * area:.1f}), q = N_a E / t_c = {1e-3 * c.total_flux(n_a):.1f} kW/m^2, Rohsenow "
@@ -74,7 +83,7 @@ for c_sf, style in ((0.013, "-"), (0.0068, ":")):
         lw=1,
         label=f"Rohsenow 1952, C_sf = {c_sf}",
     )
-for sel, fill, note in ((done, None, "departed"), (~done, "none", "no departure: cycle to the run's end")):
+for sel, fill, note in ((done, None, "departed"), (~done, "none", "no departure: t_d = 80 ms")):
     if sel.any():
         ax.plot(
             dt[sel], 1e-3 * q[sel], "ro", ms=7, mfc=fill, label=f"N_a E_cycle / t_cycle, Lemmert & Chawla N_a ({note})"
