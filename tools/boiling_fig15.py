@@ -6,9 +6,9 @@ cycle's split into latent heat, convection and conduction, from tools/boiling_ru
 
 The cycle (warp_mps.boiling_analysis.boiling_cycle): waiting t_w (Han & Griffith's criterion, pure conduction) plus
 growth to departure t_d (or t_d = --growth-end, 80 ms, when the bubble did not depart: marked open); the 2D slice
-mapped to an axisymmetric bubble about its axis (r-z); a site's area pi R_s^2 with R_s the tank's half width (3 mm). The total
-heat flux q = N_a E_cycle / (t_w + t_d) with N_a of Lemmert & Chawla 1977; q_s = E_cycle / (pi R_s^2 (t_w + t_d)) a
-site alone on its area.
+mapped to an axisymmetric bubble about its axis (r-z); a site's area pi R_s^2 with R_s the tank's half width
+(3 mm). The total heat flux q = N_a E_cycle / (t_w + t_d) with N_a of Lemmert & Chawla 1977;
+q_s = E_cycle / (pi R_s^2 (t_w + t_d)) a site alone on its area.
 """
 
 import argparse
