@@ -229,6 +229,8 @@ BAD_PARAMS = {
     "bubble_stiffness": (0.0, "bubble_stiffness = 0.0: allowed range is (0, 1e+09]"),
     # issue 9 (engineer C)
     "interface_release_time": (-1.0, "interface_release_time = -1.0: allowed range is [0, 1000]"),
+    # issue 9 (engineer C, second slice)
+    "bubble_keep_fragment_vapour": (1, "bubble_keep_fragment_vapour = 1: allowed values are True, False"),
     # issue 5: multigrid preconditioner
     "pressure_preconditioner": ("amg", "pressure_preconditioner = 'amg': allowed values are jacobi, multigrid"),
     "multigrid_cell_ratio": (0.5, "multigrid_cell_ratio = 0.5: allowed range is [1, 4]"),

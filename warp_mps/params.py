@@ -321,7 +321,7 @@ class MPSParams:
         _check_range("interface_release_time", self.interface_release_time, 0.0, 1.0e3)
         if not isinstance(self.bubble_keep_fragment_vapour, bool):
             raise ParameterError(
-                f"bubble_keep_fragment_vapour = {self.bubble_keep_fragment_vapour!r}: must be True or False"
+                f"bubble_keep_fragment_vapour = {self.bubble_keep_fragment_vapour!r}: allowed values are True, False"
             )
         # issue 5: multigrid preconditioner
         if self.pressure_preconditioner not in PRESSURE_PRECONDITIONERS:
