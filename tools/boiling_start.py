@@ -23,6 +23,7 @@ parser.add_argument("--wall", type=float, default=110.0, help="T_w [C]")
 parser.add_argument("--end-time", type=float, default=0.01)
 parser.add_argument("--frame-dt", type=float, default=0.002)
 parser.add_argument("--balanced", choices=("yes", "no", "both"), default="both")
+parser.add_argument("--vent-fragments", action="store_true", help="bubble_keep_fragment_vapour = False (B's rule)")
 args = parser.parse_args()
 
 
@@ -32,7 +33,7 @@ def radius(solver):
 
 
 def run(balanced: bool, whole: bool):
-    p = scene_params()
+    p = scene_params(bubble_keep_fragment_vapour=not args.vent_fragments)
     scene = build_scene("nucleate_boiling", p, wall_temperature=273.15 + args.wall, balanced_start=balanced)
     s = MPSSolver(scene, p, device="cpu")
     frames = np.arange(1, int(round(args.end_time / args.frame_dt)) + 1) * args.frame_dt
