@@ -15,7 +15,7 @@ import warp as wp
 
 from warp_mps import MPSSolver, build_scene
 from warp_mps.boiling import fritz_departure_diameter, scene_params
-from warp_mps.boiling_analysis import departure, run_boiling
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, run_boiling
 from warp_mps.solver import SimulationDiverged
 
 wp.config.log_level = wp.LOG_WARNING
@@ -27,11 +27,27 @@ parser.add_argument("--frame-dt", type=float, default=2.0e-3)
 parser.add_argument("--spacing", type=float, default=1.0e-4)
 parser.add_argument("--viscosity-factor", type=float, default=30.0)
 parser.add_argument("--release-time-ratio", type=float, default=0.5, help="tau alpha / l0^2 (0: engineer B's rule)")
+parser.add_argument("--land-on-frames", action="store_true", help="steps shortened to land on each frame (advance_to)")
+parser.add_argument("--unbalanced-start", action="store_true", help="balanced_start = False (the first slice's start)")
+parser.add_argument("--contact-angle", type=float, default=45.0, help="[deg], in the liquid (the paper's: 45)")
+parser.add_argument("--vent-fragments", action="store_true", help="bubble_keep_fragment_vapour = False (B's rule)")
 parser.add_argument("--out", type=str, required=True, help="pickle of histories and frames")
 args = parser.parse_args()
 
-p = scene_params(args.spacing, viscosity_factor=args.viscosity_factor, release_time_ratio=args.release_time_ratio)
-scene = build_scene("nucleate_boiling", p, wall_temperature=273.15 + args.wall)
+p = scene_params(
+    args.spacing,
+    viscosity_factor=args.viscosity_factor,
+    release_time_ratio=args.release_time_ratio,
+    bubble_keep_fragment_vapour=not args.vent_fragments,
+    contact_angle=args.contact_angle,
+)
+scene = build_scene(
+    "nucleate_boiling",
+    p,
+    wall_temperature=273.15 + args.wall,
+    balanced_start=not args.unbalanced_start,
+    contact_angle=args.contact_angle,
+)
 solver = MPSSolver(scene, p, device="cpu")
 print(
     f"T_w = {args.wall} C, t_w = {scene.info['waiting_time']:.4f} s, layer 2 sqrt(alpha t_w) = "
@@ -41,7 +57,7 @@ print(
 start = time.perf_counter()
 failure = None
 try:
-    h = run_boiling(solver, end_time=args.end_time, frame_dt=args.frame_dt)
+    h = run_boiling(solver, end_time=args.end_time, frame_dt=args.frame_dt, land_on_frames=args.land_on_frames)
 except SimulationDiverged as exc:
     h, failure = exc.history, str(exc)
     print("DIVERGED:", failure)
@@ -54,8 +70,8 @@ for t_print in np.arange(0.005, args.end_time + 1e-9, 0.005):
             f"t = {1e3 * a['times'][k]:5.1f} ms: R_eq = {1e3 * a['radius'][k]:.3f} mm, centroid y = "
             f"{1e3 * a['centroid'][k][1]:.3f} mm, touching {bool(a['touching'][k])}, bubbles {a['count'][k]}"
         )
-fritz = 0.5 * fritz_departure_diameter(p, 45.0)
-k = departure(a["times"], a["touching"])
+fritz = 0.5 * fritz_departure_diameter(p, args.contact_angle)
+k = departure(a["times"], a["touching"], hold=DEPARTURE_HOLD)
 if k is None:
     print(f"no departure by t = {1e3 * a['times'][-1]:.1f} ms (Fritz: R_d = {1e3 * fritz:.3f} mm)")
 else:
@@ -74,6 +90,7 @@ print(
     f"mean fluxes over the wall [W/m^2]: latent {a['latent'][-1] / (T * width):.4g}, conduction "
     f"{a['conduction'][-1] / (T * width):.4g}, convection {a['convection'][-1] / (T * width):.4g}"
 )
+print(f"removed above the side walls: {int(a['removed'][-1]) if len(a['removed']) else 0} particles")
 print(f"{len(a['times'])} steps in {wall:.0f} s on the CPU ({1e3 * wall / max(len(a['times']), 1):.1f} ms/step)")
 with open(args.out, "wb") as f:
     info = {k: v for k, v in scene.info.items() if isinstance(v, float | int | tuple)}

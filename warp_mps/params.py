@@ -226,6 +226,13 @@ class MPSParams:
     part at the interface (Lind et al. 2012; kernels.surface_tension.compute_interface_shift), |dr| <= 0.2 l0;
     0 = off. Needs surface_tension > 0; not with particle_shifting (issue 8's, which moves the particles under
     the surface across it)."""
+    # -- issue 9 (engineer C, second slice): vapour kept through l0-scale fragmentation (warp_mps.bubbles). Read only
+    # with 'bubbles'; the default (False) is engineer B's rule.
+    bubble_keep_fragment_vapour: bool = False
+    """True: the part of a bubble's void that became a hole smaller than bubble_minimum_area (a particle crossing a
+    small bubble cuts off a sliver, counted as liquid) gives its share of the vapour to the bubble's other parts
+    instead of venting it; the share that opened into the atmosphere still vents. False: both vent (B's rule). At
+    R = 3 l0 (the nucleate scene's start) such slivers carried away 15 % of the vapour in 2 ms (docs/boiling.md)."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -329,6 +336,10 @@ class MPSParams:
             raise ParameterError(
                 f"interface_shifting = {self.interface_shifting!r} with particle_shifting = "
                 f"{self.particle_shifting!r}: choose one shift"
+            )
+        if not isinstance(self.bubble_keep_fragment_vapour, bool):
+            raise ParameterError(
+                f"bubble_keep_fragment_vapour = {self.bubble_keep_fragment_vapour!r}: allowed values are True, False"
             )
         # issue 5: multigrid preconditioner
         if self.pressure_preconditioner not in PRESSURE_PRECONDITIONERS:
