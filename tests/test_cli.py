@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 import pytest
 
-from warp_mps.cli import parse_set_options
+from warp_mps.cli import parse_param_options, parse_set_options
 from warp_mps.params import MPSParams, ParameterError
 from warp_mps.scenes import build_scene
 
@@ -119,6 +119,18 @@ def test_set_options_are_typed_and_split():
     assert options == {"tank_width": 1.0}
     with pytest.raises(ParameterError, match="cg_max_iterations"):
         parse_set_options("dam_break", ["cg_max_iterations=2.5"])
+
+
+def test_param_options_of_the_tools_are_typed_and_refuse_scene_keys():
+    # The tools with scenes of their own (laplace_test, contact_angle, bubble_rise) take MPSParams fields only.
+    assert parse_param_options(["relaxation = 0.05", "outermost_surface_rows=true"]) == {
+        "relaxation": 0.05,
+        "outermost_surface_rows": True,
+    }
+    with pytest.raises(ParameterError, match="tank_width: unknown key"):
+        parse_param_options(["tank_width=1"])
+    with pytest.raises(ParameterError, match="expected KEY=VALUE"):
+        parse_param_options(["relaxation"])
 
 
 def test_scene_geometry_3d_and_walls():

@@ -23,6 +23,7 @@ import numpy as np  # noqa: E402
 import warp as wp  # noqa: E402
 
 from warp_mps.bubbles import rise_run  # noqa: E402
+from warp_mps.cli import parse_param_options  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
 
@@ -41,18 +42,6 @@ parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", h
 args = parser.parse_args()
 
 
-def set_params(items):
-    """--set KEY=VALUE items as MPSParams fields, typed as the fields are (warp_mps.cli's rules)."""
-    import dataclasses
-
-    from warp_mps import MPSParams
-    from warp_mps.cli import _coerce
-
-    types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
-    kinds = {"float": float, "int": int, "bool": bool, "str": str}
-    return {k: _coerce(k, v, kinds.get(str(types[k]), float)) for k, v in (item.split("=", 1) for item in items)}
-
-
 t0 = time.time()
 run = rise_run(
     spacing=args.spacing,
@@ -65,7 +54,7 @@ run = rise_run(
     frames=6,
     surface_tension=args.surface_tension,
     outermost_surface_rows=args.outermost_rows,
-    changes=set_params(args.set),
+    changes=parse_param_options(args.set),
 )
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
 t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]

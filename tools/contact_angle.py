@@ -23,6 +23,7 @@ import warp as wp
 from scipy.optimize import brentq
 
 from warp_mps import MPSParams, MPSSolver, SimulationDiverged
+from warp_mps.cli import parse_param_options
 from warp_mps.surface_tension import sessile_drop
 
 
@@ -83,21 +84,6 @@ def measure(solver) -> dict:
     }
 
 
-def set_params(items: list[str]) -> dict:
-    """--set KEY=VALUE items as MPSParams fields, typed as the fields are (warp_mps.cli's rules)."""
-    import dataclasses
-
-    from warp_mps.cli import _coerce
-
-    types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
-    kinds = {"float": float, "int": int, "bool": bool, "str": str}
-    out = {}
-    for item in items:
-        key, text = item.split("=", 1)
-        out[key] = _coerce(key, text, kinds.get(str(types[key]), float))
-    return out
-
-
 def run(args) -> dict:
     p = MPSParams(
         particle_spacing=args.radius / args.resolution,
@@ -109,7 +95,7 @@ def run(args) -> dict:
         contact_line_band=args.band,
         outermost_surface_rows=args.outermost_rows,
         interface_shifting=args.interface_shifting,
-        **set_params(args.set),
+        **parse_param_options(args.set),
     )
     scene = sessile_drop(p, args.radius, initial_angle=args.initial_angle)
     solver = MPSSolver(scene, p, device=args.device)

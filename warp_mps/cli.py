@@ -40,6 +40,22 @@ def _coerce(name: str, text: str, kind) -> typing.Any:
         raise ParameterError(f"--set {name}={text}: expected a value of type {kind.__name__}") from None
 
 
+def parse_param_options(items: list[str]) -> dict:
+    """`--set KEY=VALUE` items as MPSParams fields, typed as the fields are; unknown keys refused (for the tools whose
+    scenes have no options of their own)."""
+    param_types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
+    type_of = {"float": float, "int": int, "bool": bool, "str": str}
+    params = {}
+    for item in items:
+        if "=" not in item:
+            raise ParameterError(f"--set {item!r}: expected KEY=VALUE")
+        key, text = (part.strip() for part in item.split("=", 1))
+        if key not in param_types:
+            raise ParameterError(f"--set {key}: unknown key; parameters: {', '.join(param_types)}")
+        params[key] = _coerce(key, text, type_of.get(str(param_types[key]), float))
+    return params
+
+
 def parse_set_options(scene: str, items: list[str]) -> tuple[dict, dict]:
     """Split `--set KEY=VALUE` items into (MPSParams fields, scene options), typed; unknown keys refused."""
     param_types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
