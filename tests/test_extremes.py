@@ -359,6 +359,25 @@ def test_corrupt_restart_file_is_refused(tmp_path, damage):
     assert not out.exists()
 
 
+def test_restart_of_a_scene_with_state_outside_the_frames_is_refused(tmp_path):
+    """The channel's inlet slots and the boiling scene's bubbles, phase change and thermal compensation are not in
+    the frames (warp_mps.restart.RESTART_UNSUPPORTED): a restart is refused up front, naming what is missing, and
+    the scenes whose state the frames hold still restart (the dam break, above)."""
+    from warp_mps.boiling import scene_params
+    from warp_mps.restart import RestartError, load_restart
+
+    path = tmp_path / "any.h5"
+    p = MPSParams(particle_spacing=0.001)
+    with pytest.raises(RestartError, match=r"scene 'channel' cannot be restarted: .*inflow \(the inlet's free"):
+        load_restart(path, scene=build_scene("channel", p), params=p)
+    water = scene_params()
+    with pytest.raises(RestartError, match=r"bubbles \(.*phase_change \(.*temperature \("):
+        load_restart(path, scene=build_scene("nucleate_boiling", water), params=water)
+    dam = build_scene("dam_break", p)
+    with pytest.raises(RestartError, match="no such file"):
+        load_restart(path, scene=dam, params=p)
+
+
 # -- 3. extremes ------------------------------------------------------------------------------------------
 def test_adaptive_dt_holds_the_courant_number_at_the_limit():
     """courant = neighbor_skin / 2 = 0.25 (the largest accepted with the default skin): every step's dt is

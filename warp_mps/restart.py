@@ -6,6 +6,10 @@ be restored bit for bit), the time and step number (group attributes TimeValue, 
 fluid speed of the last step that sets the next Courant dt (attribute `last_max_speed` [m/s]). The
 neighbour list, number density, free surface and the CG work vectors are rebuilt by the next step
 from those. So a restart from frame K continues exactly as the run that wrote it would have.
+
+Scenes whose physics keeps state that a frame does not hold (RESTART_UNSUPPORTED: the inlet's free slots, the
+bubbles' vapour masses, the phase change's accumulators and the thermal field's Kahan compensation) are refused
+up front, rather than restarted into a silently different run.
 """
 
 from __future__ import annotations
@@ -21,9 +25,17 @@ import numpy as np
 from .h5part import frame_names, is_complete_frame
 from .params import MPSParams, ParameterError
 
-__all__ = ["RestartError", "RestartState", "load_restart", "restore_solver"]
+__all__ = ["RESTART_UNSUPPORTED", "RestartError", "RestartState", "load_restart", "restore_solver"]
 
 log = logging.getLogger(__name__)
+
+RESTART_UNSUPPORTED = {
+    "inflow": "the inlet's free particle slots and next particle id",
+    "bubbles": "each bubble's vapour mass and labels",
+    "phase_change": "the evaporation accumulators and the particles already evaporated",
+    "temperature": "the thermal field's compensation term (frames hold T in float32 only)",
+}
+"""Scene physics whose state the H5Part frames do not hold, with what is missing: a restart of such a run is refused."""
 
 
 class RestartError(ParameterError):
@@ -69,6 +81,12 @@ def load_restart(path: str | Path, *, scene, params: MPSParams) -> RestartState:
     """
     path = Path(path)
     where = f"restart file {path}"
+    missing = [f"{name} ({RESTART_UNSUPPORTED[name]})" for name in sorted(scene.physics & set(RESTART_UNSUPPORTED))]
+    if missing:
+        raise RestartError(
+            f"{where}: scene {scene.name!r} cannot be restarted: its frames do not hold the state of "
+            f"{'; '.join(missing)}; run it from the start"
+        )
     if not path.is_file():
         raise RestartError(f"{where}: no such file")
     try:
