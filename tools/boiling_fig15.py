@@ -12,6 +12,7 @@ q_s = E_cycle / (pi R_s^2 (t_w + t_d)) a site alone on its area.
 """
 
 import argparse
+import os
 import pickle
 
 import matplotlib
@@ -38,6 +39,7 @@ parser.add_argument(
     "--growth-end", type=float, default=0.08, help="t_d [s] of a run whose bubble did not depart (the same for all)"
 )
 args = parser.parse_args()
+os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
 
 water = boiling_params(surface_tension=0.0589)  # water's own properties (the correlations), not the scene's x30
 runs = sorted((pickle.load(open(path, "rb")) for path in args.runs), key=lambda r: r["args"]["wall"])

@@ -5,6 +5,7 @@ radius), the heat split against wall superheat, and a frame sequence of the firs
 """
 
 import argparse
+import os
 import pickle
 
 import matplotlib
@@ -22,6 +23,7 @@ parser.add_argument("--out", default="docs/boiling")
 parser.add_argument("--frames-of", type=int, default=None, help="index of the run whose frames to draw (110 C)")
 parser.add_argument("--frames-png", default="nucleate_frames.png")
 args = parser.parse_args()
+os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
 
 runs = [pickle.load(open(path, "rb")) for path in args.runs]
 runs.sort(key=lambda r: r["args"]["wall"])

@@ -13,6 +13,7 @@ docs/boiling/bubble_rise.png and bubble_rise_frames.png.
 """
 
 import argparse
+import os
 import time
 
 import matplotlib
@@ -40,6 +41,7 @@ parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N
 parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
 parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field on the rise")
 args = parser.parse_args()
+os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
 
 
 t0 = time.time()

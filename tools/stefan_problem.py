@@ -9,6 +9,7 @@ for 2.1 and 3.1 l0 too; writes docs/boiling/stefan_front.png and stefan_profile.
 """
 
 import argparse
+import os
 
 import matplotlib
 
@@ -28,6 +29,7 @@ parser.add_argument("--rows", type=int, default=100)
 parser.add_argument("--superheat", type=float, default=400.0)
 parser.add_argument("--out", default="docs/boiling")
 args = parser.parse_args()
+os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
 
 fig, ax = plt.subplots(figsize=(6, 4))
 fig2, ax2 = plt.subplots(figsize=(6, 4))
