@@ -288,7 +288,10 @@ def smoothed_curvature(
         weights = 1.0
     own_contact = contact[i] != wp.uint8(0)
     if (c.smoothing_radius > 0.0 and not own_contact) or weights == 0.0:
-        reach = wp.max(c.smoothing_radius, c.radius)
+        # the average's own radius; a particle without its own fit borrows from as far as the fit reaches too
+        reach = c.smoothing_radius
+        if weights == 0.0:
+            reach = wp.max(c.smoothing_radius, c.radius)
         xi = positions[i]
         for k in range(neighbor_counts[i]):
             j = neighbors[k, i]

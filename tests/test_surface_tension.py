@@ -68,6 +68,29 @@ def test_lattice_disc_curvature(device, radius_cells, void):
     assert rms <= 0.014, f"rms |kappa - 1/R| l0 = {rms:.4f} > 0.014"
 
 
+def test_curvature_average_narrows_with_its_own_radius():
+    """The surface average of kappa (curvature_smoothing_radius) acts at its own radius, also below the fit radius
+    (4 l0): on the R = 16 l0 lattice disc the scatter of the imposed kappa about 1/R falls as the average widens
+    (more neighbours in a mean of the same lattice-periodic error), with 0 imposing each particle's own fit. Before
+    the fix every radius below 4 l0 gave the 4 l0 result."""
+    radius_cells = 16
+    x = lattice_disc(radius_cells, void=False)
+    exact = 1.0 / (radius_cells * L0)
+    rms = []
+    for smoothing in (0.0, 2.1, 3.0, 4.0):
+        p = MPSParams(particle_spacing=L0, curvature_smoothing_radius=smoothing)
+        out = interface_curvature(x, np.zeros(len(x), np.int8), p, device="cpu")
+        surface = out["free_surface"]
+        kappa = out["smoothed"][surface]
+        if smoothing == 0.0:
+            assert out["fitted"][surface].all()
+            np.testing.assert_array_equal(kappa, out["curvature"][surface])
+        assert abs(kappa.mean() / exact - 1.0) <= 1.0 / radius_cells
+        rms.append(math.sqrt(np.mean((kappa - exact) ** 2)) * L0)
+    narrower = all(rms[k] > 1.05 * rms[k + 1] for k in range(len(rms) - 1))
+    assert narrower, f"rms |kappa - 1/R| l0 by radius 0 / 2.1 / 3 / 4 l0: {rms}"
+
+
 @pytest.mark.parametrize("angle", [0.0, math.degrees(math.atan(0.5))])
 def test_flat_lattice_surface_has_no_curvature(device, angle):
     ix = (np.arange(-40, 40) + 0.5) * L0

@@ -62,8 +62,22 @@ def measure(solver) -> dict:
     strays = int(fluid.sum() - attached.sum())
     fluid = attached
     x = x_all[fluid]
-    h = float(x[:, 1].max()) + 0.5 * l0
     bottom = x[x[:, 1] < l0]
+    umax = float(np.linalg.norm(snap["velocities"][fluid], axis=1).max(initial=0.0))
+    if len(bottom) == 0:  # every particle has left the drop, or the drop the wall: no angle to measure
+        nan = float("nan")
+        return {
+            "time": solver.time,
+            "h": nan,
+            "b": nan,
+            "cap": nan,
+            "area": nan,
+            "fit": nan,
+            "umax": umax,
+            "strays": strays,
+            "x": x,
+        }
+    h = float(x[:, 1].max()) + 0.5 * l0
     b = 0.5 * float(bottom[:, 0].max() - bottom[:, 0].min()) + 0.5 * l0
     area = len(x) * l0 * l0  # the attached particles' area
     st = solver.surface_tension
@@ -78,7 +92,7 @@ def measure(solver) -> dict:
         "cap": cap_angle(h, b),
         "area": area_angle(area, b),
         "fit": fit_angle(pts) if len(pts) >= 5 else float("nan"),
-        "umax": float(np.linalg.norm(snap["velocities"][fluid], axis=1).max()),
+        "umax": umax,
         "strays": strays,
         "x": x,
     }
