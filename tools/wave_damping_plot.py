@@ -20,6 +20,18 @@ parser.add_argument("--out", default="docs/breaking/damping.png")
 args = parser.parse_args()
 
 records = [json.loads(line) for line in open(args.jsonl) if line.strip()]
+# the table of docs/wave_breaking.md; +- from the standard errors of the two mean heights (std / sqrt(waves))
+print("| run | h/l0 | --set | H(x1) [cm] | H(x2) [cm] | lost per wavelength | +- |")
+print("|---|---|---|---|---|---|---|")
+for r in records:
+    se = [s / np.sqrt(w) / h for s, w, h in zip(r["height_std"], r["waves"], r["heights"], strict=True)]
+    d_rate = np.hypot(se[0], se[-1]) / (r["gauges"][-1] - r["gauges"][0])
+    lost = 100 * r["per_wavelength"]
+    err = 100 * np.exp(-r["rate"] * r["wavelength"]) * d_rate * r["wavelength"]
+    print(
+        f"| {r['label']} | {r['h_over_l0']} | {' '.join(r['set']) or '-'} | {100 * r['heights'][0]:.2f} | "
+        f"{100 * r['heights'][-1]:.2f} | {lost:.1f} % | {err:.1f} |"
+    )
 d = np.load(args.npz)
 fig, (a0, a1) = plt.subplots(1, 2, figsize=(11, 3.8), gridspec_kw={"width_ratios": [1.2, 1]})
 for g, x in enumerate(d["gauges"]):
