@@ -65,8 +65,8 @@ def test_viscous_rates_against_an_energy_balance_by_quadrature():
         a = 0.01
         ub = a * omega / math.sinh(k * h)
         d = math.sqrt(2 * nu / omega)
-        z = np.linspace(0.0, 40 * d, 40001)
-        wt = np.linspace(0.0, 2 * math.pi, 721)[:-1]
+        z = np.linspace(0.0, 20 * d, 4001)  # dudz^2 ~ exp(-2z/d): the tail beyond 20 d is e^-40
+        wt = np.linspace(0.0, 2 * math.pi, 13)[:-1]  # the mean of a degree-2 trig polynomial: exact
         zz, ww = np.meshgrid(z, wt, indexing="ij")
         dudz = ub * np.exp(-zz / d) / d * (np.cos(ww - zz / d) - np.sin(ww - zz / d))
         dissipation = np.trapezoid(nu * (dudz**2).mean(axis=1), z)  # per unit area and density
