@@ -31,7 +31,8 @@ rows = [{k: typed(v) for k, v in r.items()} for path in args.csv for r in csv.Di
 keys = [(r["slope"], r["period"]) for r in rows]
 if len(set(keys)) != len(keys):
     raise SystemExit("the CSVs hold the same (slope, period) twice")
-heights = {r["wave_height"] for r in rows if not (isinstance(r["wave_height"], float) and math.isnan(r["wave_height"]))}
+# a diverged case's row has no wave height (an empty CSV cell): only the numbers say which sweep a row is from
+heights = {h for r in rows if isinstance(h := r.get("wave_height"), float) and not math.isnan(h)}
 resolutions = {r["resolution"] for r in rows}
 if len(heights) != 1 or len(resolutions) != 1:
     raise SystemExit(f"runs of different sweeps: wave heights {heights}, resolutions {resolutions}")
