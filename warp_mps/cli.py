@@ -40,38 +40,46 @@ def _coerce(name: str, text: str, kind) -> typing.Any:
         raise ParameterError(f"--set {name}={text}: expected a value of type {kind.__name__}") from None
 
 
+_TYPE_OF = {"float": float, "int": int, "bool": bool, "str": str}
+
+
+def _field_types(cls) -> dict:
+    """Field name -> the Python type a `--set` text is coerced to (float where the annotation is unusual)."""
+    return {f.name: _TYPE_OF.get(str(f.type), float) for f in dataclasses.fields(cls)}
+
+
+def _split_set_item(item: str) -> tuple[str, str]:
+    if "=" not in item:
+        raise ParameterError(f"--set {item!r}: expected KEY=VALUE")
+    key, text = item.split("=", 1)
+    return key.strip(), text.strip()
+
+
 def parse_param_options(items: list[str]) -> dict:
     """`--set KEY=VALUE` items as MPSParams fields, typed as the fields are; unknown keys refused (for the tools whose
     scenes have no options of their own)."""
-    param_types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
-    type_of = {"float": float, "int": int, "bool": bool, "str": str}
+    param_types = _field_types(MPSParams)
     params = {}
     for item in items:
-        if "=" not in item:
-            raise ParameterError(f"--set {item!r}: expected KEY=VALUE")
-        key, text = (part.strip() for part in item.split("=", 1))
+        key, text = _split_set_item(item)
         if key not in param_types:
             raise ParameterError(f"--set {key}: unknown key; parameters: {', '.join(param_types)}")
-        params[key] = _coerce(key, text, type_of.get(str(param_types[key]), float))
+        params[key] = _coerce(key, text, param_types[key])
     return params
 
 
 def parse_set_options(scene: str, items: list[str]) -> tuple[dict, dict]:
     """Split `--set KEY=VALUE` items into (MPSParams fields, scene options), typed; unknown keys refused."""
-    param_types = {f.name: f.type for f in dataclasses.fields(MPSParams)}
-    type_of = {"float": float, "int": int, "bool": bool, "str": str}
+    param_types = _field_types(MPSParams)
     scene_keys = scene_option_names(scene)
-    scene_types = {f.name: f.type for f in dataclasses.fields(SCENES[scene][1])}
+    scene_types = _field_types(SCENES[scene][1])
     params, options = {}, {}
     for item in items:
-        if "=" not in item:
-            raise ParameterError(f"--set {item!r}: expected KEY=VALUE")
-        key, text = item.split("=", 1)
-        key = key.strip()
+        key, text = _split_set_item(item)
         if key in scene_keys:
-            options[key] = _coerce(key, text, type_of.get(str(scene_types[key]), float))
+            options[key] = _coerce(key, text, scene_types[key])
         elif key in param_types:
-            params[key] = _coerce(key, text, type_of.get(str(param_types[key]), float))
+            params[key] = _coerce(key, text, param_types[key])
         else:
             raise ParameterError(
                 f"--set {key}: unknown key; scene {scene} options: {', '.join(scene_keys)}; "
