@@ -6,7 +6,9 @@
 #   waves: (the finer wave example at EXAMPLE_RESOLUTION first, if set) the breaking-mode sweep at h/l0 = SWEEP_RESOLUTION (30) with its cases side by side (SWEEP_SET: e.g.
 #          "--set pressure_preconditioner=multigrid");
 #   bench3d: the 3D benchmark at BENCH3 (1200000 asked: the bench's scaling lands at ~0.87x) particles, with the
-#          multigrid rows, then the cuda variants of the issue-9 and multigrid tests.
+#          multigrid rows, then the cuda variants of the issue-9 and multigrid tests;
+#   first: bench3d's benchmark, then the finer wave example at EXAMPLE_RESOLUTION (34), then bench3d's tests (the
+#          three items of issues 4, 5 and 9 that only a GPU can show, in one call, in order of worth).
 # Each part under its own time limit; results in $OUT (8 files at most).
 set -uo pipefail
 source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
@@ -20,7 +22,12 @@ example() {  # the wave example at EXAMPLE_RESOLUTION (30), timed, and its break
     --stage-path None --h5 /tmp/wb_fine.h5 2>&1 | tr '\r' '\n' | grep -v "^ *$" | tail -3 | tee "$OUT/example_fine.txt"
   timeout 60 python3 "$R/tools/plot_breaking.py" /tmp/wb_fine.h5 --out "$OUT/wave_breaking_fine.png" 2>&1 | tail -2
 }
-case "${PART:?PART = tests | bench | waves}" in
+tests9() {  # the cuda variants of the tests of the kernels never yet run on a GPU (issue 9, multigrid)
+  timeout "${T_TESTS:-150}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
+    "$R/tests/test_multigrid.py" "$R/tests/test_surface_tension.py" "$R/tests/test_bubbles.py" \
+    "$R/tests/test_boiling.py" "$R/tests/test_phase_change.py" -k "cuda" 2>&1 | tee "$OUT/pytest9.log" | tail -6
+}
+case "${PART:?PART = tests | bench | waves | bench3d | first}" in
   tests)
     nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
     timeout "${T_TESTS:-240}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
@@ -44,9 +51,12 @@ case "${PART:?PART = tests | bench | waves}" in
     ;;
   bench3d)
     bench 3 "${BENCH3:-1200000}" 3d "${T_BENCH:-400}"
-    # the cuda variants of the tests of the kernels never yet run on a GPU (issue 9, multigrid)
-    timeout "${T_TESTS:-150}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
-      "$R/tests/test_multigrid.py" "$R/tests/test_surface_tension.py" "$R/tests/test_bubbles.py" \
-      "$R/tests/test_boiling.py" "$R/tests/test_phase_change.py" -k "cuda" 2>&1 | tee "$OUT/pytest9.log" | tail -6
+    tests9
+    ;;
+  first)
+    nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
+    bench 3 "${BENCH3:-1200000}" 3d "${T_BENCH:-300}"
+    EXAMPLE_RESOLUTION=${EXAMPLE_RESOLUTION:-34} example
+    tests9
     ;;
 esac
