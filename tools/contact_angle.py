@@ -109,6 +109,7 @@ def run(args) -> dict:
         contact_line_band=args.band,
         outermost_surface_rows=args.outermost_rows,
         interface_shifting=args.interface_shifting,
+        surface_tension_model=args.model,
         **parse_param_options(args.set),
     )
     scene = sessile_drop(p, args.radius, initial_angle=args.initial_angle)
@@ -199,6 +200,7 @@ def main() -> None:
     parser.add_argument(
         "--interface-shifting", type=float, default=0.0, help="MPSParams.interface_shifting A (issue 9, session 4)"
     )
+    parser.add_argument("--model", default="curvature", help="MPSParams.surface_tension_model (curvature, potential)")
     parser.add_argument("--plot", default="docs/boiling/contact_angle.png", help="PNG path, or None")
     args = parser.parse_known_args()[0]
     wp.config.log_level = wp.LOG_WARNING

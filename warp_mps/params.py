@@ -19,6 +19,7 @@ __all__ = [
     "MAFL_SCHEMES",
     "PRESSURE_SOURCES",
     "PRESSURE_PRECONDITIONERS",
+    "SURFACE_TENSION_MODELS",
 ]
 
 
@@ -32,6 +33,10 @@ PRESSURE_SOURCES = ("density", "hs", "ecs", "mixed")
 
 PRESSURE_PRECONDITIONERS = ("jacobi", "multigrid")
 """Values of MPSParams.pressure_preconditioner (issue 5)."""
+
+
+SURFACE_TENSION_MODELS = ("curvature", "potential")
+"""Values of MPSParams.surface_tension_model (issue 9): engineer A's curvature, Kondo et al. 2007's potential."""
 
 
 class ParameterError(ValueError):
@@ -233,6 +238,17 @@ class MPSParams:
     small bubble cuts off a sliver, counted as liquid) gives its share of the vapour to the bubble's other parts
     instead of venting it; the share that opened into the atmosphere still vents. False: both vent (B's rule). At
     R = 3 l0 (the nucleate scene's start) such slivers carried away 15 % of the vapour in 2 ms (docs/boiling.md)."""
+    # -- issue 9 (items 2, 3, 5): the inter-particle potential surface tension (Kondo, Koshizuka & Takimoto 2007;
+    # warp_mps.potential_tension, kernels.potential_tension). Read only with surface_tension > 0; the default
+    # "curvature" is engineer A's model above, unchanged.
+    surface_tension_model: str = "curvature"
+    """How surface_tension acts: "curvature" (sigma kappa as the Dirichlet value of eq. 10's surface rows, above) or
+    "potential" (a pairwise force F_ij = C (r - l0)(r_e - r) along r_ij between fluid particles and, with
+    C (1 + cos contact_angle) / 2 (Young-Dupre), between fluid and wall particles, in the explicit stage; C from sigma
+    by the surface energy of a cut perfect lattice, warp_mps.potential_tension.potential_coefficient)."""
+    potential_radius: float = 3.1
+    """r_e / l0 of the inter-particle potential (the force vanishes beyond it); must lie within the neighbour list's
+    reach (search radius less 2 courant)."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -341,6 +357,26 @@ class MPSParams:
             raise ParameterError(
                 f"bubble_keep_fragment_vapour = {self.bubble_keep_fragment_vapour!r}: allowed values are True, False"
             )
+        # issue 9 (items 2, 3, 5): inter-particle potential surface tension
+        if self.surface_tension_model not in SURFACE_TENSION_MODELS:
+            raise ParameterError(
+                f"surface_tension_model = {self.surface_tension_model!r}: allowed values are "
+                + ", ".join(repr(m) for m in SURFACE_TENSION_MODELS)
+            )
+        _check_range("potential_radius", self.potential_radius, 1.5, 6.0)
+        if self.surface_tension > 0.0 and self.surface_tension_model == "potential":
+            reach = self.search_radius_ratio - 2.0 * self.courant
+            if self.potential_radius > reach:
+                raise ParameterError(
+                    f"potential_radius = {self.potential_radius!r}: must be <= {reach:g} l0, the neighbour list's "
+                    "reach (search radius less 2 courant; raise neighbor_skin)"
+                )
+            for name in ("outermost_surface_rows", "interface_shifting"):
+                if getattr(self, name):
+                    raise ParameterError(
+                        f"{name} = {getattr(self, name)!r}: an option of the curvature model, not with "
+                        'surface_tension_model = "potential"'
+                    )
         # issue 5: multigrid preconditioner
         if self.pressure_preconditioner not in PRESSURE_PRECONDITIONERS:
             raise ParameterError(

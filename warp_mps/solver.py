@@ -190,7 +190,12 @@ class MPSSolver:
             self._positions_previous = wp.zeros_like(self.positions)
         # Issue 9: surface tension sigma kappa at the free-surface rows (warp_mps.surface_tension), only when on.
         self.surface_tension = None
-        if params.surface_tension > 0.0:
+        self._potential_tension = None  # the same stage when it is the pair potential (Kondo et al. 2007)
+        if params.surface_tension > 0.0 and params.surface_tension_model == "potential":
+            from .potential_tension import PotentialTensionStage
+
+            self.surface_tension = self._potential_tension = PotentialTensionStage(self)
+        elif params.surface_tension > 0.0:
             from .surface_tension import SurfaceTensionStage
 
             self.surface_tension = SurfaceTensionStage(self)
@@ -401,6 +406,8 @@ class MPSSolver:
     def _stages_before_solve(self) -> None:
         self._list_neighbors()
         self._apply_explicit_forces()  # viscosity + gravity -> u*, r* (eq. 2 without pressure)
+        if self._potential_tension is not None:
+            self._potential_tension.apply()  # pair-potential surface tension into u*, r* (issue 9)
         if self.params.collision:
             self._apply_collisions()  # short-range inelastic pairs (textbook; optional)
         self._compute_number_density()  # n* at r* (eq. 5)

@@ -1,0 +1,61 @@
+"""Linear stability of the square lattice under Kondo et al.'s pair potential alone (issue 9, the potential
+surface tension): the smallest eigenvalue of the dynamical matrix D(k) over the Brillouin zone
+(warp_mps.potential_tension.lattice_stiffness), split into the longitudinal (compression, which eq. 10's pressure
+acts against) and transverse (shear, which it does not) branches, with the growth rate gamma = sqrt(-lambda C l0 / m)
+of the fastest mode and the viscosity nu* = gamma / k^2 that damps it (viscous rate nu k^2).
+
+    PYTHONPATH=$PWD python tools/potential_stability.py [--spacing 1.25e-4] [--sigma 0.0589] [--density 958]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from warp_mps.potential_tension import balanced_zero, lattice_stiffness, surface_energy_per_coefficient
+
+
+def scan(radius: float, zero: float, points: int = 41):
+    """(lambda, |k| l0, branch) of the most negative longitudinal and transverse eigenvalues over the zone."""
+    ks = np.linspace(-math.pi, math.pi, points)
+    best = {"longitudinal": (math.inf, 0.0), "transverse": (math.inf, 0.0)}
+    for kx in ks:
+        for ky in ks:
+            k = np.array([kx, ky])
+            kn = float(np.hypot(kx, ky))
+            if kn == 0.0:
+                continue
+            w, vec = np.linalg.eigh(lattice_stiffness(k, radius, zero))
+            for m in range(2):
+                branch = "longitudinal" if abs(vec[:, m] @ k) / kn > 0.5**0.5 else "transverse"
+                if w[m] < best[branch][0]:
+                    best[branch] = (float(w[m]), kn)
+    return best
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    parser.add_argument("--spacing", type=float, default=1.25e-4, help="l0 [m]")
+    parser.add_argument("--sigma", type=float, default=0.0589, help="[N/m]")
+    parser.add_argument("--density", type=float, default=958.0, help="[kg/m^3]")
+    parser.add_argument("--radii", default="2.1,3.1,4.0", help="r_e / l0 values")
+    args = parser.parse_args()
+    l0 = args.spacing
+    print(f"l0 = {l0:g} m, sigma = {args.sigma:g} N/m, rho = {args.density:g} kg/m^3 (water's nu: 2.94e-7 m^2/s)")
+    print(" r_e/l0  r_0/l0  branch        lambda_min [C l0]  |k| l0  gamma [1/s]  nu* = gamma/k^2 [m^2/s]")
+    for re in (float(x) for x in args.radii.split(",")):
+        for zero in (1.0, balanced_zero(2, re)):
+            c = args.sigma / surface_energy_per_coefficient(2, re, 1.0, zero=zero) / l0**2  # C [N/m^3]
+            for branch, (lam, kn) in scan(re, zero).items():
+                if lam >= 0.0:
+                    print(f"  {re:4.1f}   {zero:5.3f}  {branch:12s}  {lam:+9.3f}          stable")
+                    continue
+                gamma = math.sqrt(-lam * c * l0 / (args.density * l0 * l0))
+                nu = gamma / (kn / l0) ** 2
+                print(f"  {re:4.1f}   {zero:5.3f}  {branch:12s}  {lam:+9.3f}   {kn:6.2f}   {gamma:9.0f}   {nu:.3g}")
+
+
+if __name__ == "__main__":
+    main()

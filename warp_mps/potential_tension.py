@@ -1,0 +1,206 @@
+"""Surface tension by an inter-particle potential (issue 9, items 2, 3 and 5; MPSParams.surface_tension_model =
+"potential"): the model of Kondo, Koshizuka & Takimoto (2007, "Surface tension model using inter-particle potential
+force in moving particle semi-implicit method", Trans. JSCES 2007.20070021), kernels.potential_tension.
+
+A pairwise force F_ij = C (r - l0)(r_e - r) e_ij in the explicit stage, C set from sigma by the surface energy of a
+cut perfect lattice (potential_coefficient, computed here from the lattice as params.lattice_constants computes n0),
+C_lw = C (1 + cos theta) / 2 at the walls (Young-Dupre). The free-surface rows of eq. 10 keep P = 0 (or a bubble's
+p_b): the capillary pressure is carried by the pressure field that eq. 10 builds against the pull of the surface
+layer. docs/boiling.md, "Inter-particle potential".
+
+One launch per step on device arrays, graph-safe.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import warp as wp
+
+from .kernels import potential_tension as KP
+
+__all__ = [
+    "PotentialTensionStage",
+    "lattice_offsets",
+    "potential_energy",
+    "potential_coefficient",
+    "wall_coefficient",
+    "balanced_zero",
+    "lattice_stiffness",
+    "surface_energy_per_coefficient",
+    "cohesive_pressure_per_coefficient",
+]
+
+
+def potential_energy(r, zero: float, radius: float):
+    """Kondo et al.'s pair binding energy P(r) / C = (1/3)(r - 3/2 r_0 + 1/2 r_e)(r - r_e)^2 for r < r_e, else 0
+    [m^3], r_0 = `zero` (l0 in their model); numpy, elementwise. -d/dr of it is the kernel's force
+    (r - r_0)(r_e - r)."""
+    r = np.asarray(r, dtype=np.float64)
+    e = (r - 1.5 * zero + 0.5 * radius) * (r - radius) ** 2 / 3.0
+    return np.where(r < radius, e, 0.0)
+
+
+def lattice_offsets(dim: int, radius_ratio: float, spacing: float = 1.0) -> np.ndarray:
+    """Offsets v != 0 of the square/cubic lattice of `spacing` with |v| < radius_ratio spacing, (M, dim) [m]."""
+    m = int(math.ceil(radius_ratio)) + 1
+    axes = [np.arange(-m, m + 1)] * dim
+    v = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim).astype(np.float64)
+    r = np.linalg.norm(v, axis=1)
+    return v[(r > 0) & (r < radius_ratio)] * spacing
+
+
+def balanced_zero(dim: int, radius_ratio: float) -> float:
+    """r_0 / l0 at which a perfect lattice's virial sum_v (|v| - r_0)(r_e - |v|) |v| vanishes: with the force's zero
+    there the lattice is in equilibrium under the potential alone (no bulk stress). Not a run option: tried with the
+    P = 0 surface rows of eq. 11, the surface layer is pushed out and the drop expands (docs/boiling.md)."""
+    v = lattice_offsets(dim, radius_ratio, 1.0)
+    r = np.linalg.norm(v, axis=1)
+    return float((r * r * (radius_ratio - r)).sum() / (r * (radius_ratio - r)).sum())
+
+
+def lattice_stiffness(wavevector, radius_ratio: float, zero: float = 1.0) -> np.ndarray:
+    """The 2x2 dynamical matrix D(k) / C [l0 units] of the square lattice of unit spacing under the pair force
+    C (r - r_0)(r_e - r) alone: m omega^2 a = D(k) a for a plane wave u = a exp(i k.x). Linearising the force on
+    i from j, d F / d u_j = C [f'(r) e e^T + f(r)/r (I - e e^T)], and summing over the offsets v:
+    D(k) = sum_v [f' e e^T + f/r (I - e e^T)] (1 - cos k.v). A negative eigenvalue is a mode that grows at
+    sqrt(-lambda C l0 / m) without pressure or viscosity (the attractive pairs beyond (r_e + r_0) / 2 soften)."""
+    v = lattice_offsets(2, radius_ratio, 1.0)
+    r = np.linalg.norm(v, axis=1)
+    e = v / r[:, None]
+    f = (r - zero) * (radius_ratio - r)
+    fp = radius_ratio + zero - 2.0 * r
+    ee = np.einsum("mi,mj->mij", e, e)
+    k = (fp[:, None, None] * ee + (f / r)[:, None, None] * (np.eye(2)[None] - ee)).astype(np.float64)
+    return (k * (1.0 - np.cos(v @ np.asarray(wavevector, dtype=np.float64)))[:, None, None]).sum(axis=0)
+
+
+def surface_energy_per_coefficient(
+    dim: int, radius_ratio: float, spacing: float, normal=None, zero: float | None = None
+) -> float:
+    """sigma / C of a perfect lattice cut along the plane of unit `normal` (default: a lattice axis) [m^(4-d)].
+
+    Cutting the lattice makes two surfaces; the pairs that cross the cut lose their binding energy P(r). Per unit
+    area, |v.n| / l0^d pairs of offset v cross, so 2 sigma = (1/2) sum_v P(|v|) |v.n| / l0^d (each pair counted
+    once, the sum running over v and -v): sigma = C sum_v P(|v|)/C |v.n| / (4 l0^d)."""
+    v = lattice_offsets(dim, radius_ratio, spacing)
+    n = np.zeros(dim)
+    if normal is None:
+        n[-1] = 1.0
+    else:
+        n = np.asarray(normal, dtype=np.float64)[:dim]
+        n = n / np.linalg.norm(n)
+    r = np.linalg.norm(v, axis=1)
+    e = potential_energy(r, spacing if zero is None else zero, radius_ratio * spacing)
+    return float((e * np.abs(v @ n)).sum() / (4.0 * spacing**dim))
+
+
+def cohesive_pressure_per_coefficient(
+    dim: int, radius_ratio: float, spacing: float, zero: float | None = None
+) -> float:
+    """T / C [m^(3-d)]: the pull per unit area that the pairs across a plane of a perfect lattice exert on each other
+    (the Irving-Kirkwood normal stress of the potential, along a lattice axis), sum_v f(|v|) (v.n)^2 / |v| / (2 l0^d),
+    f = (r - l0)(r_e - r). Under a flat free surface eq. 10's pressure must carry it (the surface layer is pulled
+    in by T): the interior pressure of a flat layer, from which a drop's Laplace jump sigma / R is measured."""
+    v = lattice_offsets(dim, radius_ratio, spacing)
+    r = np.linalg.norm(v, axis=1)
+    re = radius_ratio * spacing
+    r0 = spacing if zero is None else zero
+    f = np.where(r < re, (r - r0) * (re - r), 0.0)
+    return float((f * v[:, -1] ** 2 / r).sum() / (2.0 * spacing**dim))
+
+
+def potential_coefficient(params) -> float:
+    """C of the fluid-fluid pairs [N/m^3 in 2D, N/m^2 in 3D]: sigma over the lattice's surface energy per unit C
+    (surface_energy_per_coefficient along a lattice axis, r_e = potential_radius l0)."""
+    return params.surface_tension / surface_energy_per_coefficient(
+        params.dim, params.potential_radius, params.particle_spacing
+    )
+
+
+def wall_coefficient(params, contact_angle: float | None = None) -> float:
+    """C_lw = C (1 + cos theta) / 2 (Young-Dupre: the fluid-wall work of adhesion sigma (1 + cos theta) against the
+    fluid's work of cohesion 2 sigma, on the same lattice); theta = params.contact_angle unless given [deg]."""
+    theta = params.contact_angle if contact_angle is None else contact_angle
+    return potential_coefficient(params) * 0.5 * (1.0 + math.cos(math.radians(theta)))
+
+
+class PotentialTensionStage:
+    """The pair force of Kondo et al. 2007 into u*, r* after the explicit stage (MPSSolver, surface_tension_model =
+    "potential"). The walls of Scene.contact_walls take the contact angle's C_lw, the others the 90 deg value C / 2."""
+
+    def __init__(self, solver):
+        from .surface_tension import contact_wall_mask
+
+        self.solver = solver
+        p = solver.params
+        mass = p.density * p.particle_spacing**p.dim  # [kg] (2D: per unit depth)
+        self.coefficient = potential_coefficient(p)
+        """C [N/m^3] (2D) of the fluid-fluid pairs."""
+        self._fluid = self.coefficient / mass
+        self._wall = wall_coefficient(p) / mass
+        self._other_wall = wall_coefficient(p, 90.0) / mass
+        self.contact_walls = contact_wall_mask(solver.scene, solver.particle_count, device=solver.device)
+        self._interface = None
+
+    def apply(self) -> None:
+        s, p = self.solver, self.solver.params
+        wp.launch(
+            KP.apply_potential_tension,
+            dim=s.particle_count,
+            inputs=[
+                s.positions,
+                s.kinds,
+                self.contact_walls,
+                s.neighbors,
+                s.neighbor_counts,
+                p.particle_spacing,  # r_0 = l0 (Kondo et al.)
+                p.potential_radius * p.particle_spacing,
+                self._fluid,
+                self._wall,
+                self._other_wall,
+                s._time_step,
+            ],
+            outputs=[s.positions_star, s.velocities_star],
+            device=s.device,
+        )
+
+    def detect_interface(self) -> None:
+        """Nothing: the potential needs no interface detection (the solver calls this for either model)."""
+
+    def interface(self) -> tuple[wp.array, wp.array]:
+        """(outermost, normals) of the current particles for diagnostics (the cone test and colour normals of
+        kernels.surface_tension, at r^{n+1} with the last step's lists and eq. 11 flags); not used by the model."""
+        from .surface_tension import launch_interface_detection, surface_tension_constants
+
+        s = self.solver
+        if self._interface is None:
+            n = s.particle_count
+            self._interface = (
+                wp.zeros(n, dtype=wp.uint8, device=s.device),
+                wp.zeros(n, dtype=wp.vec3, device=s.device),
+            )
+        outermost, normals = self._interface
+        launch_interface_detection(
+            surface_tension_constants(s.params),
+            s.positions,
+            s.kinds,
+            s.free_surface,
+            s.neighbors,
+            s.neighbor_counts,
+            normals,
+            outermost,
+            device=s.device,
+        )
+        return outermost, normals
+
+    @property
+    def outermost(self) -> wp.array:
+        """The outermost flags of interface() (diagnostics; runs the detection)."""
+        return self.interface()[0]
+
+    @property
+    def normals(self) -> wp.array:
+        """The colour normals of interface() (diagnostics; runs the detection)."""
+        return self.interface()[1]
