@@ -156,13 +156,13 @@ def test_pair_forces_conserve_momentum_and_angular_momentum(device):
 
 
 def test_no_net_force_inside_a_perfect_lattice_and_an_inward_pull_at_its_edge(device):
-    ix = (np.arange(-8, 8) + 0.5) * L0
+    ix = (np.arange(-10, 10) + 0.5) * L0
     xy = np.array([(x, y) for x in ix for y in ix])
     p = params()
     a = _pair_acceleration(_free_scene(xy), p, device)
     c = potential_coefficient(p)
     pair_max = c * (0.5 * (p.potential_radius - 1.0) * L0) ** 2 / (RHO * L0**2)  # max of (r - l0)(r_e - r)
-    deep = np.max(np.abs(xy), axis=1) < 4.0 * L0  # farther than r_e = 3.1 l0 from every edge
+    deep = np.max(np.abs(xy), axis=1) < 5.0 * L0  # farther than r_e = 4 l0 from every edge
     assert np.abs(a[deep]).max() < 1e-5 * pair_max
     # the middle of the top edge is pulled down (inwards); the sum over a column equals T l0 per unit depth
     top = np.isclose(xy[:, 1], ix[-1]) & (np.abs(xy[:, 0]) < 2.0 * L0)

@@ -57,6 +57,8 @@ def run(args) -> dict:
         surface = snap["free_surface"].astype(bool)
         inner = ~surface & (r < 0.5 * radius)
         outer = solver.surface_tension.outermost.numpy().astype(bool)  # the interface particles (cone test)
+        if not outer.any():  # every particle left the interface test (a burst drop): no radius to measure
+            outer = surface
         speed = np.linalg.norm(snap["velocities"], axis=1)
         rows.append(
             (
@@ -85,6 +87,7 @@ def run(args) -> dict:
             umax=float(a[late, 3].max()),
         )
         out["capillary"] = mu * out["umax"] / sigma
+        out["pressure_pa"] = out["pressure"] * laplace
         oh = mu / math.sqrt(rho * sigma * radius)
         print(
             f"R/l0 = {args.resolution:g}, {scene.fluid_count} particles, Oh = {oh:.3g}: over t >= "
@@ -92,6 +95,18 @@ def run(args) -> dict:
             f"error {100 * (out['pressure'] - 1):+.2f} %), radius scatter {out['scatter']:.4f}, "
             f"max|u| = {out['umax']:.4g} m/s, Ca = mu max|u| / sigma = {out['capillary']:.3g}; {wall:.1f} s wall"
         )
+        if p.surface_tension_model == "potential":
+            # the pressure also carries the potential's cohesive tension T (docs/boiling.md, "Inter-particle
+            # potential"): the jump sigma / R is P_in - P_flat, measured from two drops of the same l0
+            from warp_mps.potential_tension import cohesive_pressure_per_coefficient, potential_coefficient
+
+            tension = potential_coefficient(p) * cohesive_pressure_per_coefficient(
+                2, p.potential_radius, p.particle_spacing
+            )
+            print(
+                f"potential: P_in = {out['pressure_pa']:.2f} Pa (std {out['pressure_std'] * laplace:.2f}), sigma/R = "
+                f"{laplace:.2f} Pa, the lattice's cohesive tension T = {tension:.2f} Pa"
+            )
     return out
 
 

@@ -246,9 +246,10 @@ class MPSParams:
     "potential" (a pairwise force F_ij = C (r - l0)(r_e - r) along r_ij between fluid particles and, with
     C (1 + cos contact_angle) / 2 (Young-Dupre), between fluid and wall particles, in the explicit stage; C from sigma
     by the surface energy of a cut perfect lattice, warp_mps.potential_tension.potential_coefficient)."""
-    potential_radius: float = 3.1
+    potential_radius: float = 4.0
     """r_e / l0 of the inter-particle potential (the force vanishes beyond it); must lie within the neighbour list's
-    reach (search radius less 2 courant)."""
+    reach (search radius less 2 courant). 4.0: the square lattice's shear modes are stable under the potential there
+    (at 2.1 and 3.1 they grow; tools/potential_stability.py, docs/boiling.md)."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"

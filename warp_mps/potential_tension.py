@@ -142,7 +142,7 @@ class PotentialTensionStage:
         self._wall = wall_coefficient(p) / mass
         self._other_wall = wall_coefficient(p, 90.0) / mass
         self.contact_walls = contact_wall_mask(solver.scene, solver.particle_count, device=solver.device)
-        self._interface = None
+        self._diagnostics = None  # outermost flags and normals of interface(), allocated at first use
 
     def apply(self) -> None:
         s, p = self.solver, self.solver.params
@@ -169,19 +169,23 @@ class PotentialTensionStage:
     def detect_interface(self) -> None:
         """Nothing: the potential needs no interface detection (the solver calls this for either model)."""
 
+    def _diagnostic_arrays(self):
+        s = self.solver
+        if self._diagnostics is None:
+            n = s.particle_count
+            self._diagnostics = (
+                wp.zeros(n, dtype=wp.uint8, device=s.device),
+                wp.zeros(n, dtype=wp.vec3, device=s.device),
+            )
+        return self._diagnostics
+
     def interface(self) -> tuple[wp.array, wp.array]:
         """(outermost, normals) of the current particles for diagnostics (the cone test and colour normals of
         kernels.surface_tension, at r^{n+1} with the last step's lists and eq. 11 flags); not used by the model."""
         from .surface_tension import launch_interface_detection, surface_tension_constants
 
         s = self.solver
-        if self._interface is None:
-            n = s.particle_count
-            self._interface = (
-                wp.zeros(n, dtype=wp.uint8, device=s.device),
-                wp.zeros(n, dtype=wp.vec3, device=s.device),
-            )
-        outermost, normals = self._interface
+        outermost, normals = self._diagnostic_arrays()
         launch_interface_detection(
             surface_tension_constants(s.params),
             s.positions,
