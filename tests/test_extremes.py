@@ -230,6 +230,9 @@ BAD_PARAMS = {
     # issue 9 (engineer C)
     "interface_release_time": (-1.0, "interface_release_time = -1.0: allowed range is [0, 1000]"),
     "interface_shifting": (-0.1, "interface_shifting = -0.1: allowed range is [0, 10]"),
+    "surface_tension_model": ("csf", "surface_tension_model = 'csf': allowed values are 'curvature', 'potential'"),
+    "potential_radius": (1.0, "potential_radius = 1.0: allowed range is [1.5, 6]"),
+    "potential_zero": (0.1, "potential_zero = 0.1: allowed range is [0.5, 6]"),
     # issue 9 (engineer C, second slice)
     "bubble_keep_fragment_vapour": (1, "bubble_keep_fragment_vapour = 1: allowed values are True, False"),
     # issue 5: multigrid preconditioner

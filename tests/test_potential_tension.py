@@ -53,10 +53,11 @@ def params(**kw) -> MPSParams:
     return MPSParams(**base)
 
 
-def cut_energy(c_top: float, c_bottom_pair: float, radius: float, rows: int = 8, columns: int = 12) -> float:
+def cut_energy(c_bottom_pair: float, zero: float, radius: float, rows: int = 8, columns: int = 12) -> float:
     """Energy per unit length [J/m^2 per unit depth] to separate the half-plane y > 0 of a 2D lattice (cell centres
     at (k + 1/2) l0) from y < 0, counted pair by pair: a block of `columns` x `rows` above, its periodic images
-    along x, the same below; c_bottom_pair is the coefficient of the pairs across the cut (C, or C_lw for a wall)."""
+    along x, the same below; c_bottom_pair is the coefficient of the pairs across the cut (C, or C_lw for a wall),
+    zero the force's zero r_0 [m]."""
     ix = (np.arange(columns) + 0.5) * L0
     top = np.array([(x, (j + 0.5) * L0) for x in ix for j in range(rows)])
     bottom = np.array([(x, -(j + 0.5) * L0) for x in ix for j in range(rows)])
@@ -65,16 +66,16 @@ def cut_energy(c_top: float, c_bottom_pair: float, radius: float, rows: int = 8,
     for shift in range(-2, 3):  # images along x: radius < 2 periods
         d = top[:, None, :] - (bottom[None, :, :] + np.array([shift * period, 0.0]))
         r = np.hypot(d[..., 0], d[..., 1]).ravel()
-        energy += c_bottom_pair * potential_energy(r, L0, radius).sum()
+        energy += c_bottom_pair * potential_energy(r, zero, radius).sum()
     assert rows * L0 > radius  # the block is deeper than the potential's reach: nothing is cut off
     return energy / period
 
 
-@pytest.mark.parametrize("radius_ratio", [2.1, 3.1, 4.0])
-def test_coefficient_gives_sigma_as_the_surface_energy_of_a_cut_lattice(radius_ratio):
-    p = params(potential_radius=radius_ratio)
+@pytest.mark.parametrize("radius_ratio, zero", [(2.1, 1.0), (3.1, 1.0), (4.0, 1.0), (4.0, 2.2)])
+def test_coefficient_gives_sigma_as_the_surface_energy_of_a_cut_lattice(radius_ratio, zero):
+    p = params(potential_radius=radius_ratio, potential_zero=zero)
     c = potential_coefficient(p)
-    w = cut_energy(c, c, radius_ratio * L0)  # = 2 sigma: two surfaces
+    w = cut_energy(c, zero * L0, radius_ratio * L0)  # = 2 sigma: two surfaces
     assert w / 2.0 == pytest.approx(SIGMA, rel=1e-12)
     # C scales as sigma / l0^2 (2D): the same lattice sum in l0 units
     p2 = p.replace(particle_spacing=2.0 * L0, surface_tension=2.0 * SIGMA)
@@ -84,8 +85,7 @@ def test_coefficient_gives_sigma_as_the_surface_energy_of_a_cut_lattice(radius_r
 @pytest.mark.parametrize("theta", [30.0, 45.0, 90.0, 135.0])
 def test_wall_coefficient_gives_the_young_dupre_work_of_adhesion(theta):
     p = params(contact_angle=theta)
-    c = potential_coefficient(p)
-    work = cut_energy(c, wall_coefficient(p), p.potential_radius * L0)
+    work = cut_energy(wall_coefficient(p), p.potential_zero * L0, p.potential_radius * L0)
     assert work == pytest.approx(SIGMA * (1.0 + math.cos(math.radians(theta))), rel=1e-12)
 
 
@@ -155,21 +155,20 @@ def test_pair_forces_conserve_momentum_and_angular_momentum(device):
     assert abs(torque) < 1e-5 * scale * np.abs(arm).max()
 
 
-def test_no_net_force_inside_a_perfect_lattice_and_an_inward_pull_at_its_edge(device):
+def test_no_net_force_inside_a_perfect_lattice_and_the_tension_at_its_edge(device):
     ix = (np.arange(-10, 10) + 0.5) * L0
     xy = np.array([(x, y) for x in ix for y in ix])
     p = params()
     a = _pair_acceleration(_free_scene(xy), p, device)
     c = potential_coefficient(p)
-    pair_max = c * (0.5 * (p.potential_radius - 1.0) * L0) ** 2 / (RHO * L0**2)  # max of (r - l0)(r_e - r)
+    pair_max = c * (0.5 * (p.potential_radius - p.potential_zero) * L0) ** 2 / (RHO * L0**2)  # max of f(r)
     deep = np.max(np.abs(xy), axis=1) < 5.0 * L0  # farther than r_e = 4 l0 from every edge
     assert np.abs(a[deep]).max() < 1e-5 * pair_max
-    # the middle of the top edge is pulled down (inwards); the sum over a column equals T l0 per unit depth
-    top = np.isclose(xy[:, 1], ix[-1]) & (np.abs(xy[:, 0]) < 2.0 * L0)
-    assert np.all(a[top, 1] < 0.0)
+    # a column under the top edge is pulled in as a whole by the tension T (per unit length of edge); with r_0 > l0
+    # its outermost particle alone is pushed out, the deeper ones pulled in
     column = np.isclose(xy[:, 0], 0.5 * L0) & (xy[:, 1] > 0.0)
     pull = -(a[column, 1] * RHO * L0**2).sum() / L0  # [Pa]: the column's pull per unit length of the edge
-    tension = c * cohesive_pressure_per_coefficient(2, p.potential_radius, L0)
+    tension = c * cohesive_pressure_per_coefficient(2, p.potential_radius, L0, zero=p.potential_zero * L0)
     assert pull == pytest.approx(tension, rel=1e-4)  # float32 sums; the lattice sum is exact
 
 
@@ -195,6 +194,8 @@ def test_parameters_are_validated_and_the_default_allocates_nothing():
         params(potential_radius=1.0)
     with pytest.raises(ParameterError, match="potential_radius"):
         params(potential_radius=4.5)  # beyond the list's reach, 4.3 l0 at the defaults
+    with pytest.raises(ParameterError, match="potential_zero"):
+        params(potential_zero=4.0)  # at r_e: no attraction left
     with pytest.raises(ParameterError, match="outermost_surface_rows"):
         params(outermost_surface_rows=True)
     with pytest.raises(ParameterError, match="interface_shifting"):
@@ -205,3 +206,119 @@ def test_parameters_are_validated_and_the_default_allocates_nothing():
     assert s.surface_tension is None and s._potential_tension is None
     s = MPSSolver(_free_scene(xy), params(), device="cpu")
     assert isinstance(s.surface_tension, PotentialTensionStage) and s.surface_pressure is None
+
+
+def test_default_potential_has_no_unstable_lattice_mode_and_kondos_has():
+    """The choice of r_e = 4 l0, r_0 = 2.2 l0 (MPSParams): the dynamical matrix of the square lattice under the
+    potential alone is positive semi-definite over the Brillouin zone; with r_0 = l0 (Kondo et al.) it has negative
+    eigenvalues (clumping modes that a Dirichlet surface row does not resist; docs/boiling.md). Grid of 31 x 31
+    wavevectors; the smallest eigenvalue is 0.09 C l0 at the default, -16 C l0 with r_0 = l0 (bound: 0)."""
+    ks = np.linspace(-math.pi, math.pi, 31)
+    p = MPSParams()
+
+    def smallest(radius, zero):
+        return min(np.linalg.eigvalsh(lattice_stiffness((kx, ky), radius, zero))[0] for kx in ks for ky in ks)
+
+    assert smallest(p.potential_radius, p.potential_zero) > -1e-9  # round-off of the k = 0 row
+    assert smallest(p.potential_radius, 1.0) < -1.0
+
+
+def _drop_run(resolution: float, end_time: float, device) -> dict:
+    """The Laplace drop (R = 1 mm, water at 100 C with its own viscosity, zero gravity) under the potential, steps of
+    1e-5 s (0.4 of the capillary limit at R/l0 = 16; an adaptive step moves eq. 10's density-source pressure, ~1/dt^2,
+    by +-70 % of sigma/R each time the step changes); frames every 1 ms, averages over t >= 5 ms."""
+    from warp_mps.surface_tension import static_drop
+
+    radius = 1.0e-3
+    p = MPSParams(
+        particle_spacing=radius / resolution,
+        density=RHO,
+        kinematic_viscosity=2.94e-7,
+        surface_tension=SIGMA,
+        surface_tension_model="potential",
+        fixed_time_step=1.0e-5,
+    )
+    solver = MPSSolver(static_drop(p, radius), p, device=device)
+    pressures, scatter = [], []
+    for k in range(1, int(round(end_time / 1.0e-3)) + 1):
+        solver.advance_to(k * 1.0e-3)
+        snap = solver.snapshot()
+        x = snap["positions"][:, :2].astype(np.float64)
+        r = np.linalg.norm(x - x.mean(axis=0), axis=1)
+        outer = solver.surface_tension.outermost.numpy().astype(bool)
+        scatter.append(r[outer].std() / r[outer].mean())
+        if solver.time >= 5.0e-3 - 1e-12:
+            inner = ~snap["free_surface"].astype(bool) & (r < 0.5 * radius)
+            pressures.append(float(snap["pressure"][inner].mean()))
+    from scipy.spatial import cKDTree
+
+    counts = np.array([len(c) for c in cKDTree(x).query_ball_point(x, 2.1 * p.particle_spacing)]) - 1
+    tension = potential_coefficient(p) * cohesive_pressure_per_coefficient(
+        2, p.potential_radius, p.particle_spacing, zero=p.potential_zero * p.particle_spacing
+    )
+    return {
+        "jump": (np.mean(pressures) - tension) / (SIGMA / radius),
+        "scatter": max(scatter),
+        "strays": int((counts < 3).sum()),
+    }
+
+
+def check_drop(out: dict, scatter: float) -> None:
+    """A circle at rest is the exact solution: no particle leaves the drop (each keeps >= 3 fluid neighbours within
+    2.1 l0), the outermost radii scatter by less than `scatter`; the interior pressure is the flat surface's cohesive
+    tension T plus a jump between 0 and sigma/R (+5 %): the model's own jump is 0.81 sigma/R at R/l0 = 16
+    (docs/boiling.md: the lattice's surface stress is not its surface energy), short of the issue's 5 %, which this
+    does not claim."""
+    assert out["strays"] == 0
+    assert out["scatter"] < scatter
+    assert 0.0 < out["jump"] < 1.05
+
+
+def test_laplace_drop_at_water_viscosity_holds_together_with_the_cohesive_pressure(device):
+    """10 ms (2.5 capillary times); scatter below 0.03: the starting lattice disc's 0.016 at R/l0 = 16 and as much
+    again for the particles' rearrangement (0.020 measured)."""
+    check_drop(_drop_run(16.0, 0.01, device), scatter=0.03)
+
+
+@pytest.mark.slow
+def test_laplace_drop_at_water_viscosity_for_100_ms(device):
+    """The long run of docs/boiling.md (57 s on a CPU): 100 ms, 25 capillary times. Scatter below 0.1: an m = 2
+    deformation r = R + a cos 2 theta reads a / (R sqrt 2), so a < 0.14 R (measured up to 0.058 at 83 ms); the drops
+    that broke up read 0.15-0.53."""
+    check_drop(_drop_run(16.0, 0.1, device), scatter=0.1)
+
+
+@pytest.mark.slow
+def test_contact_angle_45_at_water_viscosity(device):
+    """Issue 9, item 3 with the potential: the 90 deg half-disc of tools/contact_angle.py (R0 = 1 mm, R0/l0 = 12,
+    water's own viscosity, zero gravity) relaxes to the cap of the set 45 deg; the cap, area and fit angles, each
+    averaged over frames every 1 ms for 20-40 ms, within the issue's 5 deg (measured 43.5 / 41.1 / 42.4 deg; 10 s).
+    The contact angle enters only through C_lw = C (1 + cos theta) / 2."""
+    import importlib.util
+    import pathlib
+
+    spec = importlib.util.spec_from_file_location(
+        "contact_angle", pathlib.Path(__file__).parents[1] / "tools" / "contact_angle.py"
+    )
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    from warp_mps.surface_tension import sessile_drop
+
+    p = MPSParams(
+        particle_spacing=1.0e-3 / 12.0,
+        density=RHO,
+        kinematic_viscosity=2.94e-7,
+        surface_tension=SIGMA,
+        contact_angle=45.0,
+        clamp_negative_pressure=False,
+        surface_tension_model="potential",
+        fixed_time_step=1.0e-5,
+    )
+    solver = MPSSolver(sessile_drop(p, 1.0e-3), p, device=device)
+    late = []
+    for k in range(1, 41):
+        solver.advance_to(k * 1.0e-3)
+        if k >= 20:
+            late.append(tool.measure(solver))
+    for key in ("cap", "area", "fit"):
+        assert abs(np.mean([m[key] for m in late]) - 45.0) < 5.0, key

@@ -6,6 +6,10 @@ end the means over t >= --settle and the capillary number mu max|u| / sigma. Wri
 
     python tools/laplace_test.py                      # R = 1 mm, R/l0 = 16, nu = 1e-5 m^2/s, 20 ms (~5 s on a CPU)
     python tools/laplace_test.py --viscosity 2.94e-7  # water's own viscosity: breaks up (docs/boiling.md)
+    python tools/laplace_test.py --model potential --viscosity 2.94e-7 --dt 1e-5   # the pair potential
+
+With --model potential the pressure also carries the potential's cohesive tension T (the pull of the pairs across a
+plane of the lattice, which a flat surface's eq. 10 pressure carries): the capillary jump is P_in - T, printed.
 """
 
 from __future__ import annotations
@@ -60,17 +64,21 @@ def run(args) -> dict:
         if not outer.any():  # every particle left the interface test (a burst drop): no radius to measure
             outer = surface
         speed = np.linalg.norm(snap["velocities"], axis=1)
+        drift = snap["velocities"][:, :2].mean(axis=0)  # the drop's centroid velocity (zero: momentum is zero)
         rows.append(
             (
                 solver.time,
                 float(snap["pressure"][inner].mean()) / laplace,
                 float(r[outer].std() / r[outer].mean()),
                 float(speed.max()),
+                float(np.linalg.norm(drift)),
+                float(np.linalg.norm(snap["velocities"][:, :2] - drift, axis=1).max()),
             )
         )
-        t, pr, scatter, umax = rows[-1]
+        t, pr, scatter, umax, udrift, urel = rows[-1]
         print(
             f"t = {t * 1e3:6.2f} ms  P_in / (sigma/R) = {pr:.4f}  radius scatter {scatter:.4f}  max|u| = {umax:.4g} m/s"
+            f"  (centroid {udrift:.3g}, max|u - u_c| {urel:.3g})"
         )
     wall = time.perf_counter() - t0
     a = np.array(rows)
@@ -85,6 +93,8 @@ def run(args) -> dict:
             pressure_std=float(a[late, 1].std()),
             scatter=float(a[late, 2].mean()),
             umax=float(a[late, 3].max()),
+            drift=float(a[late, 4].max()),
+            relative=float(a[late, 5].max()),
         )
         out["capillary"] = mu * out["umax"] / sigma
         out["pressure_pa"] = out["pressure"] * laplace
@@ -95,17 +105,21 @@ def run(args) -> dict:
             f"error {100 * (out['pressure'] - 1):+.2f} %), radius scatter {out['scatter']:.4f}, "
             f"max|u| = {out['umax']:.4g} m/s, Ca = mu max|u| / sigma = {out['capillary']:.3g}; {wall:.1f} s wall"
         )
+        print(f"  of which the centroid's: max {out['drift']:.3g} m/s; max|u - u_centroid| = {out['relative']:.3g} m/s")
         if p.surface_tension_model == "potential":
             # the pressure also carries the potential's cohesive tension T (docs/boiling.md, "Inter-particle
             # potential"): the jump sigma / R is P_in - P_flat, measured from two drops of the same l0
             from warp_mps.potential_tension import cohesive_pressure_per_coefficient, potential_coefficient
 
             tension = potential_coefficient(p) * cohesive_pressure_per_coefficient(
-                2, p.potential_radius, p.particle_spacing
+                2, p.potential_radius, p.particle_spacing, zero=p.potential_zero * p.particle_spacing
             )
+            out["tension"] = tension
+            out["jump"] = (out["pressure_pa"] - tension) / laplace
             print(
                 f"potential: P_in = {out['pressure_pa']:.2f} Pa (std {out['pressure_std'] * laplace:.2f}), sigma/R = "
-                f"{laplace:.2f} Pa, the lattice's cohesive tension T = {tension:.2f} Pa"
+                f"{laplace:.2f} Pa, the lattice's cohesive tension T = {tension:.2f} Pa: (P_in - T) / (sigma/R) = "
+                f"{out['jump']:.4f}"
             )
     return out
 
@@ -118,10 +132,14 @@ def plot(out, path: str) -> None:
 
     a = out["rows"]
     fig, ax = plt.subplots(2, 1, figsize=(6.4, 5.2), sharex=True)
-    ax[0].plot(a[:, 0] * 1e3, a[:, 1], "o-", ms=3)
+    jump, label = a[:, 1], "P_in / (sigma / R)"
+    if out.get("tension") is not None:  # the potential model: the jump over the flat surface's cohesive tension T
+        laplace = out["pressure_pa"] / out["pressure"]
+        jump, label = a[:, 1] - out["tension"] / laplace, "(P_in - T) / (sigma / R)"
+    ax[0].plot(a[:, 0] * 1e3, jump, "o-", ms=3)
     ax[0].axhline(1.0, color="k", lw=0.8)
     ax[0].axhspan(0.95, 1.05, color="0.9", zorder=0)
-    ax[0].set_ylabel("P_in / (sigma / R)")
+    ax[0].set_ylabel(label)
     ax[1].semilogy(a[:, 0] * 1e3, a[:, 3], "o-", ms=3, label="max |u| [m/s]")
     ax[1].semilogy(a[:, 0] * 1e3, a[:, 2], "s-", ms=3, label="radius scatter std(r)/mean(r), outermost")
     ax[1].set_xlabel("t [ms]")

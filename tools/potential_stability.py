@@ -20,7 +20,12 @@ import math
 
 import numpy as np
 
-from warp_mps.potential_tension import balanced_zero, lattice_stiffness, surface_energy_per_coefficient
+from warp_mps.potential_tension import (
+    balanced_zero,
+    cohesive_pressure_per_coefficient,
+    lattice_stiffness,
+    surface_energy_per_coefficient,
+)
 
 
 def scan(radius: float, zero: float, points: int = 41):
@@ -41,7 +46,7 @@ def scan(radius: float, zero: float, points: int = 41):
     return best
 
 
-def box_run(radius: float, spacing: float, sigma: float, density: float, end_time: float = 0.01) -> list:
+def box_run(radius: float, zero: float, spacing: float, sigma: float, density: float, end_time: float = 0.01) -> list:
     """max|u| [m/s] every ms of the closed box (module docstring) at r_e = radius l0; stops at divergence."""
     import warp as wp
 
@@ -79,6 +84,7 @@ def box_run(radius: float, spacing: float, sigma: float, density: float, end_tim
         surface_tension=sigma,
         surface_tension_model="potential",
         potential_radius=radius,
+        potential_zero=zero,
         contact_angle=1e-3,
     )
     solver = MPSSolver(scene, p, device="cpu")
@@ -100,26 +106,40 @@ def main() -> None:
     parser.add_argument("--sigma", type=float, default=0.0589, help="[N/m]")
     parser.add_argument("--density", type=float, default=958.0, help="[kg/m^3]")
     parser.add_argument("--radii", default="2.1,3.1,4.0", help="r_e / l0 values")
+    parser.add_argument("--zeros", default="1.0,2.2,balanced", help="r_0 / l0 values ('balanced': zero virial)")
     parser.add_argument("--box", action="store_true", help="also the closed-box runs in the solver")
     args = parser.parse_args()
     l0 = args.spacing
     print(f"l0 = {l0:g} m, sigma = {args.sigma:g} N/m, rho = {args.density:g} kg/m^3 (water's nu: 2.94e-7 m^2/s)")
-    print(" r_e/l0  r_0/l0  branch        lambda_min [C l0]  |k| l0  gamma [1/s]  nu* = gamma/k^2 [m^2/s]")
+    print(" r_e/l0  r_0/l0  T/(sigma/l0)  branch  lambda_min [C l0]  |k| l0  gamma [1/s]  nu* = gamma/k^2 [m^2/s]")
     for re in (float(x) for x in args.radii.split(",")):
-        for zero in (1.0, balanced_zero(2, re)):
-            c = args.sigma / surface_energy_per_coefficient(2, re, 1.0, zero=zero) / l0**2  # C [N/m^3]
+        for z in args.zeros.split(","):
+            zero = balanced_zero(2, re) if z == "balanced" else float(z)
+            if zero >= re:
+                continue
+            energy = surface_energy_per_coefficient(2, re, 1.0, zero=zero)
+            if energy <= 0.0:
+                print(f"  {re:4.1f}   {zero:5.3f}  no surface energy (sigma / C = {energy:.3g} <= 0)")
+                continue
+            tension = cohesive_pressure_per_coefficient(2, re, 1.0, zero=zero) / energy  # T / (sigma / l0)
+            c = args.sigma / energy / l0**2  # C [N/m^3]
             for branch, (lam, kn) in scan(re, zero).items():
+                head = f"  {re:4.1f}   {zero:5.3f}  {tension:+6.3f}  {branch:12s}  {lam:+9.3f}"
                 if lam >= 0.0:
-                    print(f"  {re:4.1f}   {zero:5.3f}  {branch:12s}  {lam:+9.3f}          stable")
+                    print(f"{head}          stable")
                     continue
                 gamma = math.sqrt(-lam * c * l0 / (args.density * l0 * l0))
                 nu = gamma / (kn / l0) ** 2
-                print(f"  {re:4.1f}   {zero:5.3f}  {branch:12s}  {lam:+9.3f}   {kn:6.2f}   {gamma:9.0f}   {nu:.3g}")
+                print(f"{head}   {kn:6.2f}   {gamma:9.0f}   {nu:.3g}")
     if args.box:
         print("closed box, water's viscosity: max|u| [m/s] at 1, 2, ... ms (inf: diverged)")
         for re in (float(x) for x in args.radii.split(",")):
-            speeds = box_run(re, l0, args.sigma, args.density)
-            print(f"  r_e = {re:.1f} l0: " + " ".join(f"{u:.2g}" for u in speeds))
+            for z in args.zeros.split(","):
+                zero = balanced_zero(2, re) if z == "balanced" else float(z)
+                if zero >= re or surface_energy_per_coefficient(2, re, 1.0, zero=zero) <= 0.0:
+                    continue
+                speeds = box_run(re, zero, l0, args.sigma, args.density)
+                print(f"  r_e = {re:.1f} l0, r_0 = {zero:.3f} l0: " + " ".join(f"{u:.2g}" for u in speeds))
 
 
 if __name__ == "__main__":

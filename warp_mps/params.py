@@ -248,8 +248,13 @@ class MPSParams:
     by the surface energy of a cut perfect lattice, warp_mps.potential_tension.potential_coefficient)."""
     potential_radius: float = 4.0
     """r_e / l0 of the inter-particle potential (the force vanishes beyond it); must lie within the neighbour list's
-    reach (search radius less 2 courant). 4.0: the square lattice's shear modes are stable under the potential there
-    (at 2.1 and 3.1 they grow; tools/potential_stability.py, docs/boiling.md)."""
+    reach (search radius less 2 courant)."""
+    potential_zero: float = 2.2
+    """r_0 / l0, where the pair force (r - r_0)(r_e - r) changes sign (repulsive below, attractive above). Kondo et
+    al. 2007 put it at 1 (l0); then the square lattice has modes of negative stiffness (clumping, and at r_e <= 3.1
+    l0 shear), which eq. 10 does not hold at P = 0 surface rows: a drop at water's viscosity does not settle. At r_e
+    = 4 l0, r_0 = 2.1-2.35 l0 both branches are stable and the lattice still pulls together (T > 0);
+    tools/potential_stability.py, docs/boiling.md."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -365,6 +370,11 @@ class MPSParams:
                 + ", ".join(repr(m) for m in SURFACE_TENSION_MODELS)
             )
         _check_range("potential_radius", self.potential_radius, 1.5, 6.0)
+        _check_range("potential_zero", self.potential_zero, 0.5, 6.0)
+        if self.potential_zero >= self.potential_radius:
+            raise ParameterError(
+                f"potential_zero = {self.potential_zero!r}: must be below potential_radius = {self.potential_radius!r}"
+            )
         if self.surface_tension > 0.0 and self.surface_tension_model == "potential":
             reach = self.search_radius_ratio - 2.0 * self.courant
             if self.potential_radius > reach:

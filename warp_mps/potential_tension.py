@@ -114,8 +114,9 @@ def cohesive_pressure_per_coefficient(
 def potential_coefficient(params) -> float:
     """C of the fluid-fluid pairs [N/m^3 in 2D, N/m^2 in 3D]: sigma over the lattice's surface energy per unit C
     (surface_energy_per_coefficient along a lattice axis, r_e = potential_radius l0)."""
+    l0 = params.particle_spacing
     return params.surface_tension / surface_energy_per_coefficient(
-        params.dim, params.potential_radius, params.particle_spacing
+        params.dim, params.potential_radius, l0, zero=params.potential_zero * l0
     )
 
 
@@ -155,7 +156,7 @@ class PotentialTensionStage:
                 self.contact_walls,
                 s.neighbors,
                 s.neighbor_counts,
-                p.particle_spacing,  # r_0 = l0 (Kondo et al.)
+                p.potential_zero * p.particle_spacing,
                 p.potential_radius * p.particle_spacing,
                 self._fluid,
                 self._wall,
