@@ -52,6 +52,7 @@ from .pcg import (
     update_solution,
 )
 from .phase_change import PhaseChangeConstants, absorb_interface_heat, mirror_ghost_temperature  # issue 9
+from .potential_tension import apply_potential_tension  # issue 9, session 5: inter-particle potential
 from .pressure import (
     apply_surface_pressure,
     assemble_pressure_system,
@@ -162,6 +163,7 @@ __all__ = [
     "compute_turning_curvature",
     "flag_outermost",
     "impose_contact_angle",
+    "apply_potential_tension",  # issue 9, session 5
     # issue 5: multigrid preconditioner
     "assemble_coarse_operator",
     "assign_aggregates",

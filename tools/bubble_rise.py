@@ -40,6 +40,7 @@ parser.add_argument("--out", default="docs/boiling")
 parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] on the rise (0 = off)")
 parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
 parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field on the rise")
+parser.add_argument("--settle-with-tension", action="store_true", help="settle the tank with the rise's parameters")
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
 
@@ -57,6 +58,7 @@ run = rise_run(
     surface_tension=args.surface_tension,
     outermost_surface_rows=args.outermost_rows,
     changes=parse_param_options(args.set),
+    settle_with_surface_tension=args.settle_with_tension,
 )
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
 t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]

@@ -478,6 +478,7 @@ def rise_run(
     surface_tension: float = 0.0,
     outermost_surface_rows: bool = False,
     changes: dict | None = None,
+    settle_with_surface_tension: bool = False,
 ) -> dict:
     """A 2D bubble of `radius` [m] centred `height` above the bed of a still tank (width x depth) [m], water at
     100 C (rho 958 kg/m^3, nu 2.94e-7 m^2/s), no surface tension; run to end_time [s] (issue 9, item 5). The step is
@@ -489,7 +490,9 @@ def rise_run(
     comes within 3 R of the surface or the bubble splits), rise_velocity and reference = 0.5 sqrt(g R_nose) over
     it, steps, and `frames` snapshots (time, positions, kinds). surface_tension [N/m] (and outermost_surface_rows,
     MPSParams) switch engineer A's surface tension on for the rise (docs/boiling.md); `changes`: further MPSParams
-    fields for the rise (e.g. warp_mps.surface_tension.WATER_VISCOSITY_SETTINGS; issue 9, session 4)."""
+    fields for the rise (e.g. warp_mps.surface_tension.WATER_VISCOSITY_SETTINGS; issue 9, session 4).
+    settle_with_surface_tension: the settling run too uses the rise's parameters (issue 9, session 5: the pair
+    potential puts the cohesive tension T into the whole tank's pressure, which then settles before the bubble)."""
     from .scenes import build_scene
     from .solver import MPSSolver
 
@@ -497,9 +500,10 @@ def rise_run(
         particle_spacing=spacing, density=958.0, kinematic_viscosity=2.82e-4 / 958.0, time_step_max=time_step_max
     )
     scene = build_scene("still_water", p, water_depth=depth, tank_width=width, tank_height=depth + 0.05)
-    scene = settled(scene, p, duration=settle, device=device)
     # issue 9 (engineer A): surface tension on the rise only (the settling run is the same either way)
-    p = p.replace(surface_tension=surface_tension, outermost_surface_rows=outermost_surface_rows, **(changes or {}))
+    rise = p.replace(surface_tension=surface_tension, outermost_surface_rows=outermost_surface_rows, **(changes or {}))
+    scene = settled(scene, rise if settle_with_surface_tension else p, duration=settle, device=device)
+    p = rise
     scene = with_bubbles(scene, p, [((0.5 * width, height), radius)], surface_level=depth)
     solver = MPSSolver(scene, p, device=device)
     cell = p.bubble_cell_ratio * spacing
