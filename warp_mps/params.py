@@ -243,7 +243,7 @@ class MPSParams:
     # "curvature" is engineer A's model above, unchanged.
     surface_tension_model: str = "curvature"
     """How surface_tension acts: "curvature" (sigma kappa as the Dirichlet value of eq. 10's surface rows, above) or
-    "potential" (a pairwise force F_ij = C (r - l0)(r_e - r) along r_ij between fluid particles and, with
+    "potential" (a pairwise force F_ij = C (r - r_0)(r_e - r) along r_ij between fluid particles and, with
     C (1 + cos contact_angle) / 2 (Young-Dupre), between fluid and wall particles, in the explicit stage; C from sigma
     by the surface energy of a cut perfect lattice, warp_mps.potential_tension.potential_coefficient)."""
     potential_radius: float = 4.0

@@ -2,8 +2,9 @@
 "potential"): the model of Kondo, Koshizuka & Takimoto (2007, "Surface tension model using inter-particle potential
 force in moving particle semi-implicit method", Trans. JSCES 2007.20070021), kernels.potential_tension.
 
-A pairwise force F_ij = C (r - l0)(r_e - r) e_ij in the explicit stage, C set from sigma by the surface energy of a
-cut perfect lattice (potential_coefficient, computed here from the lattice as params.lattice_constants computes n0),
+A pairwise force F_ij = C (r - r_0)(r_e - r) e_ij in the explicit stage (r_0 = l0 in the source; 2.2 l0 by default
+here, MPSParams.potential_zero), C set from sigma by the surface energy of a cut perfect lattice
+(potential_coefficient, computed here from the lattice as params.lattice_constants computes n0),
 C_lw = C (1 + cos theta) / 2 at the walls (Young-Dupre). The free-surface rows of eq. 10 keep P = 0 (or a bubble's
 p_b): the capillary pressure is carried by the pressure field that eq. 10 builds against the pull of the surface
 layer. docs/boiling.md, "Inter-particle potential".
@@ -101,8 +102,9 @@ def cohesive_pressure_per_coefficient(
 ) -> float:
     """T / C [m^(3-d)]: the pull per unit area that the pairs across a plane of a perfect lattice exert on each other
     (the Irving-Kirkwood normal stress of the potential, along a lattice axis), sum_v f(|v|) (v.n)^2 / |v| / (2 l0^d),
-    f = (r - l0)(r_e - r). Under a flat free surface eq. 10's pressure must carry it (the surface layer is pulled
-    in by T): the interior pressure of a flat layer, from which a drop's Laplace jump sigma / R is measured."""
+    f = (r - r_0)(r_e - r) (r_0 = `zero`, default l0). Under a flat free surface eq. 10's pressure must carry it (the
+    surface layer is pulled in by T): the interior pressure of a flat layer, from which a drop's Laplace jump
+    sigma / R is measured."""
     v = lattice_offsets(dim, radius_ratio, spacing)
     r = np.linalg.norm(v, axis=1)
     re = radius_ratio * spacing
@@ -113,7 +115,7 @@ def cohesive_pressure_per_coefficient(
 
 def potential_coefficient(params) -> float:
     """C of the fluid-fluid pairs [N/m^3 in 2D, N/m^2 in 3D]: sigma over the lattice's surface energy per unit C
-    (surface_energy_per_coefficient along a lattice axis, r_e = potential_radius l0)."""
+    (surface_energy_per_coefficient along a lattice axis, r_e = potential_radius l0, r_0 = potential_zero l0)."""
     l0 = params.particle_spacing
     return params.surface_tension / surface_energy_per_coefficient(
         params.dim, params.potential_radius, l0, zero=params.potential_zero * l0
