@@ -41,9 +41,7 @@ def test_budget_solver_steps_as_the_solver_and_its_stages_sum_to_the_energy_chan
         energies.append(solver.energies())
         rec = solver.last
         scale = max(abs(v) for v in rec.values()) + 1e-30
-        stages = (
-            rec["W_viscosity"] + rec["W_collision"] + rec["W_pressure"] + rec["W_shift"] + rec["time_integration"]
-        )
+        stages = rec["W_viscosity"] + rec["W_collision"] + rec["W_pressure"] + rec["W_shift"] + rec["time_integration"]
         assert stages + rec["dPE_shift"] == pytest.approx(rec["dE"], abs=1e-12 * scale)
         works = sum(rec[f"W_{s}"] for s in ("viscosity", "gravity", "collision", "pressure", "shift"))
         assert works == pytest.approx(rec["dKE"], abs=1e-12 * scale)
@@ -51,7 +49,9 @@ def test_budget_solver_steps_as_the_solver_and_its_stages_sum_to_the_energy_chan
         assert sequence == pytest.approx(rec["dKE"], abs=1e-12 * scale)
         parts = rec["W_pressure_gradient"] + rec["W_pressure_clamp"] + rec["W_pressure_minimum"]
         assert parts == pytest.approx(rec["W_pressure"], abs=1e-12 * scale)
-        assert rec["W_pressure_surface"] + rec["W_pressure_interior"] == pytest.approx(rec["W_pressure"], abs=1e-12 * scale)
+        assert rec["W_pressure_surface"] + rec["W_pressure_interior"] == pytest.approx(
+            rec["W_pressure"], abs=1e-12 * scale
+        )
         modal = sum(rec[f"M_{s}"] for s in ("viscosity", "gravity", "collision", "pressure", "shift"))
         assert modal == pytest.approx(rec["dKE_mode"], abs=1e-12 * scale)
         # r^{n+1} = (r^n + dt u*) + dt u' in float32: two roundings of at most half an ulp of y per particle
@@ -75,9 +75,9 @@ def test_budget_solver_steps_as_the_solver_and_its_stages_sum_to_the_energy_chan
 
 def test_losses_per_period_of_a_damped_oscillator():
     """A damped oscillator x'' + 2 gamma x' + w^2 x = 0 sampled like the budget: the damping force's work between
-    the flat-surface times (x = 0, V at its peaks) over the energy then is exp(-2 gamma T) - 1 per period to
-    O(gamma / w); the restoring force's is zero there (to the same order, the peaks of V sit at x = 0 only for
-    gamma = 0: the offset is gamma / w)."""
+    the flat-surface times (V at its peaks) over the time integral of the energy is -2 gamma T per period to
+    O(gamma / w); the restoring force's is zero to the same order (the peaks of V sit at x = 0 only for gamma = 0:
+    there x = -gamma / w^2, a potential energy (gamma / w)^2 of E)."""
     w, gamma = 10.0, 0.3
     wd = math.sqrt(w * w - gamma * gamma)
     t = np.linspace(0.0, 5 * 2 * math.pi / wd, 200001)
@@ -96,7 +96,7 @@ def test_losses_per_period_of_a_damped_oscillator():
         return 0.5 * np.exp(-2 * gamma * s)
 
     T = 2 * math.pi / wd
-    expected = math.exp(-2 * gamma * T) - 1.0
+    expected = -2 * gamma * T
     assert losses_per_period(t, damping, flat, energy, T) == pytest.approx(expected, abs=3 * gamma / w)
     assert abs(losses_per_period(t, restoring, flat, energy, T)) < 3 * gamma / w
 

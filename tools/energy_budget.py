@@ -58,6 +58,7 @@ scene.velocities[:] = 0.0
 solver = BudgetSolver(scene, p, device=args.device)
 if args.settle > 0.0:
     solver.advance_to(args.settle)  # the still water's own noise settles in first
+    solver.reset_budget()
 t_mode = solver.time
 if args.amplitude:
     if args.settle > 0.0:
@@ -65,6 +66,8 @@ if args.amplitude:
     else:
         solver.add_mode(lambda x, y: velocities[scene.kinds == 0].astype(np.float64))
 T, E0 = wave.period, wave.energy(p.density)
+if E0 == 0.0:  # still water: the whole-fluid budget in units of the a/h = 0.05 wave's energy
+    E0 = p.density * p.gravity * (0.05 * wave.depth) ** 2 * wave.length / 4.0
 start = solver.energies()
 series = {"t": [0.0], "KE": [start["KE"]], "PE": [0.0]}
 if args.amplitude:
@@ -123,13 +126,14 @@ if args.amplitude:
     omega_err = fit["omega"] / wave.omega - 1.0
     loss = 1.0 - math.exp(-2.0 * fit["gamma"] * T)
     print(
-        f"mode: omega {fit['omega']:.4f} +- {fit['omega_err']:.4f} rad/s against {wave.omega:.4f} ({100 * omega_err:+.2f} %); "
+        f"mode: omega {fit['omega']:.4f} +- {fit['omega_err']:.4f} rad/s against {wave.omega:.4f} "
+        f"({100 * omega_err:+.2f} %); "
         f"decay gamma {fit['gamma']:.4f} +- {fit['gamma_err']:.4f} 1/s: {100 * loss:.1f} % of the energy per period "
         f"(viscous theory gamma {theory['total']:.2e} 1/s, {100 * (1 - math.exp(-2 * theory['total'] * T)):.3f} %); "
         f"fit residual {fit['residual_rms']:.3f} of A"
     )
-    # each stage's modal work between flat-surface times (the conservative restoring work is zero over them),
-    # over the mode's energy then (the fitted envelope)
+    # each stage's modal work between the first and last flat-surface times (the conservative restoring work is
+    # zero over them), over the time integral of the mode's energy (the fitted envelope)
     flat = flat_surface_times(fit, duration)
 
     def envelope(x):
@@ -139,8 +143,8 @@ if args.amplitude:
     keys += ["M_pressure_surface", "M_pressure_interior", "dKE_mode"]
     modal = {k: losses_per_period(t, s[k], flat, envelope, T) for k in keys}
     print(
-        f"mode's energy change per period, fraction of its energy ({len(flat) - 1} half periods; dKE_mode = the sum; "
-        f"exp(-2 gamma T) - 1 = {math.exp(-2 * fit['gamma'] * T) - 1:+.4f}):"
+        f"mode's energy change per period, share of d ln E per period ({len(flat) - 1} half periods; dKE_mode = the "
+        f"sum; the fit's -2 gamma T = {-2 * fit['gamma'] * T:+.4f}):"
     )
     print(" | ".join(f"{k} {modal[k]:+.4f}" for k in keys))
     record.update(

@@ -107,7 +107,11 @@ def standing_wave_viscous_decay(wave: StandingWave, nu: float) -> dict:
     walls = 2.0 * layer * amp**2 * 0.5 * (math.sinh(2.0 * k * h) / (2.0 * k) - h)
     energy = wave.energy(1.0)
     interior = 2.0 * nu * k * k
-    return {"interior": interior, "walls": (bed + walls) / (2.0 * energy), "total": interior + (bed + walls) / (2.0 * energy)}
+    return {
+        "interior": interior,
+        "walls": (bed + walls) / (2.0 * energy),
+        "total": interior + (bed + walls) / (2.0 * energy),
+    }
 
 
 def standing_wave(
@@ -171,6 +175,10 @@ class BudgetSolver(MPSSolver):
             self.keys += ["M_pressure_surface", "M_pressure_interior", "dKE_mode"]
         self.totals = dict.fromkeys(self.keys, 0.0)
         self.last: dict[str, float] = {}
+
+    def reset_budget(self) -> None:
+        """Restart the sums (`totals`) from zero, e.g. after a settling run."""
+        self.totals = dict.fromkeys(self.keys, 0.0)
 
     def add_mode(self, velocity) -> np.ndarray:
         """Add the mode's velocity field `velocity(x, y)` -> (N, 3) [m/s], evaluated at the fluid particles' current
@@ -344,14 +352,14 @@ def flat_surface_times(fit: dict, duration: float) -> np.ndarray:
 
 
 def losses_per_period(t: np.ndarray, cumulative: np.ndarray, flat: np.ndarray, energy, period: float) -> float:
-    """Mean over the intervals between consecutive flat-surface times of (W(t_{n+1}) - W(t_n)) / E(t_n), per
-    period: the work of one stage on the mode over a whole number of half periods, as a fraction of the mode's
-    energy at the start of each interval (`energy`: a function of t, e.g. the fitted envelope). A conservative
-    force contributes nothing (its work is minus the change of a potential energy that is zero at every t_n);
-    summed over the stages this is the relative change of the mode's energy per half period, times 2."""
-    w = np.interp(flat, t, cumulative)
+    """A stage's work on the mode between the first and the last flat-surface time, over the time integral of the
+    mode's energy there (`energy`: a function of t, e.g. the fitted envelope E0 A0^2 e^(-2 gamma t)), per period:
+    its share of d ln E / dt, times T. A conservative force contributes nothing (its work is minus the change of
+    a potential energy that is zero at every flat time); for E = E0 e^(-2 gamma t) the stages sum to -2 gamma T."""
     if len(flat) < 2:
         return float("nan")
-    fractions = np.diff(w) / energy(flat[:-1])
-    half = np.diff(flat).mean()
-    return float(fractions.mean() * period / half)
+    w = np.interp(flat[[0, -1]], t, cumulative)
+    s = np.linspace(flat[0], flat[-1], 2001)
+    e = energy(s)
+    integral = float(np.sum(0.5 * (e[1:] + e[:-1]) * np.diff(s)))
+    return float((w[1] - w[0]) / integral * period)
