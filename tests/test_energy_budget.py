@@ -126,3 +126,25 @@ def test_standing_wave_frequency_against_linear_theory():
     tolerance = max(wave.omega - low, high - wave.omega) + 3 * fit["omega_err"]
     assert abs(fit["omega"] - wave.omega) < tolerance, (fit, wave.omega, tolerance)
     assert fit["gamma"] > 0.0
+
+
+def test_standing_wave_viscous_decay_against_a_quadrature_of_the_stokes_layers():
+    """gamma of the bed and end-wall Stokes layers (closed form) against D / (2 E) with D the time-mean dissipation
+    (rho / 2) U^2 sqrt(nu omega / 2) per unit area integrated numerically along the bed and both end walls, U the
+    tangential velocity amplitude of the mode's own field (StandingWave.velocity): the trapezoid rule on 20001 points
+    is exact to ~1e-8 relative for these smooth integrands."""
+    from warp_mps.energy_budget import standing_wave_viscous_decay
+
+    nu = 1.0e-6
+    for length, depth in ((0.3, 0.15), (0.6, 0.1)):
+        wave = StandingWave(length, depth, 0.01, 9.81)
+        layer = 0.5 * math.sqrt(nu * wave.omega / 2.0)
+        x = np.linspace(0.0, length, 20001)
+        y = np.linspace(0.0, depth, 20001)
+        bed = wave.velocity(x, np.zeros_like(x))[:, 0]  # u along the bed
+        left = wave.velocity(np.zeros_like(y), y)[:, 1]  # v along the end walls
+        right = wave.velocity(np.full_like(y, length), y)[:, 1]
+        dissipation = layer * (np.trapezoid(bed**2, x) + np.trapezoid(left**2, y) + np.trapezoid(right**2, y))
+        rates = standing_wave_viscous_decay(wave, nu)
+        assert rates["walls"] == pytest.approx(dissipation / (2.0 * wave.energy(1.0)), rel=1e-6)
+        assert rates["interior"] == pytest.approx(2.0 * nu * wave.wavenumber**2, rel=1e-12)
