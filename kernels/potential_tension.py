@@ -49,7 +49,7 @@ def apply_potential_tension(
     positions_star: wp.array[wp.vec3],
     velocities_star: wp.array[wp.vec3],
 ):
-    """u* += dt a_i, r* += dt^2 a_i, a_i = sum_j c_ij (r - l0)(r_e - r) e_ij at r^n (Kondo et al. 2007; after
+    """u* += dt a_i, r* += dt^2 a_i, a_i = sum_j c_ij (r - r_0)(r_e - r) e_ij at r^n (Kondo et al. 2007; after
     kernels.explicit, so r* = r^n + dt u* still holds). c_ij [1/(m s^2)]: C / (rho l0^d) for a fluid neighbour,
     C_lw / (rho l0^d) for a wall or dummy neighbour where contact_walls = 1 (the set contact angle), the 90 deg value
     C / 2 at the other walls. zero: r_0 [m] of the force's zero, l0 in Kondo et al.'s model.

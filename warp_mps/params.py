@@ -482,18 +482,22 @@ class LatticeConstants:
     details: dict = field(default_factory=dict, compare=False)
 
 
+def lattice_offsets(dim: int, radius_ratio: float, spacing: float = 1.0) -> np.ndarray:
+    """Offsets v != 0 of the square/cubic lattice of `spacing` with |v| < radius_ratio spacing, (M, dim) [m]."""
+    m = int(math.ceil(radius_ratio)) + 1
+    axes = [np.arange(-m, m + 1)] * dim
+    v = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim).astype(np.float64)
+    r = np.linalg.norm(v, axis=1)
+    return v[(r > 0) & (r < radius_ratio)] * spacing
+
+
 def lattice_sums(dim: int, re_ratio: float, spacing: float = 1.0) -> tuple[int, float, float]:
     """(neighbour count, n0, lambda [spacing^2]) of eqs. 5 and 9 on a square/cubic lattice."""
-    m = int(math.ceil(re_ratio)) + 1
-    axes = [np.arange(-m, m + 1)] * dim
-    offsets = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim).astype(np.float64)
-    r = np.linalg.norm(offsets, axis=1) * spacing
-    re = re_ratio * spacing
-    inside = (r > 0) & (r < re)
-    w = re / r[inside] - 1.0
+    r = np.linalg.norm(lattice_offsets(dim, re_ratio), axis=1) * spacing
+    w = re_ratio * spacing / r - 1.0
     n0 = float(w.sum())
-    lam = float((r[inside] ** 2 * w).sum() / n0)
-    return int(inside.sum()), n0, lam
+    lam = float((r**2 * w).sum() / n0)
+    return len(r), n0, lam
 
 
 def lattice_constants(params: MPSParams) -> LatticeConstants:

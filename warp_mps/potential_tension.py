@@ -20,6 +20,7 @@ import numpy as np
 import warp as wp
 
 from .kernels import potential_tension as KP
+from .params import lattice_offsets
 
 __all__ = [
     "PotentialTensionStage",
@@ -27,6 +28,7 @@ __all__ = [
     "potential_energy",
     "potential_coefficient",
     "wall_coefficient",
+    "pair_force",
     "balanced_zero",
     "lattice_stiffness",
     "surface_energy_per_coefficient",
@@ -43,13 +45,11 @@ def potential_energy(r, zero: float, radius: float):
     return np.where(r < radius, e, 0.0)
 
 
-def lattice_offsets(dim: int, radius_ratio: float, spacing: float = 1.0) -> np.ndarray:
-    """Offsets v != 0 of the square/cubic lattice of `spacing` with |v| < radius_ratio spacing, (M, dim) [m]."""
-    m = int(math.ceil(radius_ratio)) + 1
-    axes = [np.arange(-m, m + 1)] * dim
-    v = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim).astype(np.float64)
-    r = np.linalg.norm(v, axis=1)
-    return v[(r > 0) & (r < radius_ratio)] * spacing
+def pair_force(r, zero: float, radius: float):
+    """(r - r_0)(r_e - r) for r < r_e, else 0 [m^2]: the kernel's F_ij / C (kernels.potential_tension.potential_force);
+    numpy, elementwise."""
+    r = np.asarray(r, dtype=np.float64)
+    return np.where(r < radius, (r - zero) * (radius - r), 0.0)
 
 
 def balanced_zero(dim: int, radius_ratio: float) -> float:
@@ -70,7 +70,7 @@ def lattice_stiffness(wavevector, radius_ratio: float, zero: float = 1.0) -> np.
     v = lattice_offsets(2, radius_ratio, 1.0)
     r = np.linalg.norm(v, axis=1)
     e = v / r[:, None]
-    f = (r - zero) * (radius_ratio - r)
+    f = pair_force(r, zero, radius_ratio)
     fp = radius_ratio + zero - 2.0 * r
     ee = np.einsum("mi,mj->mij", e, e)
     k = (fp[:, None, None] * ee + (f / r)[:, None, None] * (np.eye(2)[None] - ee)).astype(np.float64)
@@ -107,9 +107,7 @@ def cohesive_pressure_per_coefficient(
     sigma / R is measured."""
     v = lattice_offsets(dim, radius_ratio, spacing)
     r = np.linalg.norm(v, axis=1)
-    re = radius_ratio * spacing
-    r0 = spacing if zero is None else zero
-    f = np.where(r < re, (r - r0) * (re - r), 0.0)
+    f = pair_force(r, spacing if zero is None else zero, radius_ratio * spacing)
     return float((f * v[:, -1] ** 2 / r).sum() / (2.0 * spacing**dim))
 
 
