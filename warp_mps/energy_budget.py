@@ -61,6 +61,13 @@ STAGES = ("viscosity", "gravity", "collision", "pressure", "shift")
 PRESSURE_PARTS = ("gradient", "clamp", "minimum")
 """The pressure stage's increment split along eq. 6 (see the module docstring)."""
 
+MODE_KEYS = (
+    [f"M_{s}" for s in STAGES]
+    + [f"M_pressure_{p}" for p in PRESSURE_PARTS]
+    + ["M_pressure_surface", "M_pressure_interior", "dKE_mode"]
+)
+"""The budget's keys of the works on the mode (BudgetSolver with a mode)."""
+
 
 @dataclass(frozen=True)
 class StandingWave:
@@ -171,8 +178,7 @@ class BudgetSolver(MPSSolver):
             + ["dKE", "dPE", "dE"]
         )
         if self._mode is not None:
-            self.keys += [f"M_{s}" for s in STAGES] + [f"M_pressure_{p}" for p in PRESSURE_PARTS]
-            self.keys += ["M_pressure_surface", "M_pressure_interior", "dKE_mode"]
+            self.keys += MODE_KEYS
         self.totals = dict.fromkeys(self.keys, 0.0)
         self.last: dict[str, float] = {}
 
@@ -192,8 +198,7 @@ class BudgetSolver(MPSSolver):
         self._mode = mode
         self.mode_mass = self.mass * float((mode**2).sum())
         if "dKE_mode" not in self.keys:
-            self.keys += [f"M_{s}" for s in STAGES] + [f"M_pressure_{p}" for p in PRESSURE_PARTS]
-            self.keys += ["M_pressure_surface", "M_pressure_interior", "dKE_mode"]
+            self.keys += MODE_KEYS
         self.totals = dict.fromkeys(self.keys, 0.0)
         return mode
 
@@ -292,9 +297,9 @@ class BudgetSolver(MPSSolver):
             a0, a1 = m * float((u0 * U).sum()) / M, m * float((u1 * U).sum()) / M
             amean = 0.5 * (a0 + a1)
             for s, d in du.items():
-                rec[f"M_{s}"] = M * amean * m * float((d * U).sum()) / M
+                rec[f"M_{s}"] = amean * m * float((d * U).sum())
             for p, d in parts.items():
-                rec[f"M_pressure_{p}"] = M * amean * m * float((d * U).sum()) / M
+                rec[f"M_pressure_{p}"] = amean * m * float((d * U).sum())
             modal = (du["pressure"] * U).sum(axis=1)
             rec["M_pressure_surface"] = amean * m * float(modal[self._surface].sum())
             rec["M_pressure_interior"] = amean * m * float(modal[~self._surface].sum())
