@@ -80,9 +80,9 @@ def measure(solver) -> dict:
     h = float(x[:, 1].max()) + 0.5 * l0
     b = 0.5 * float(bottom[:, 0].max() - bottom[:, 0].min()) + 0.5 * l0
     area = len(x) * l0 * l0  # the attached particles' area
-    st = solver.surface_tension
-    outer = st.outermost.numpy()[fluid].astype(bool)
-    normals = st.normals.numpy()[fluid, :2]
+    outermost, normals = solver.surface_tension.interface()  # one detection for both (the potential's runs one)
+    outer = outermost.numpy()[fluid].astype(bool)
+    normals = normals.numpy()[fluid, :2]
     band = outer & (x[:, 1] > 2.0 * l0)
     pts = x[band] + 0.5 * l0 * normals[band]
     return {

@@ -75,6 +75,10 @@ class SurfaceTensionStage:
         if p.interface_shifting > 0.0:  # issue 9, session 4
             self._shift = wp.zeros(n, dtype=wp.vec3, device=d)
 
+    def interface(self) -> tuple[wp.array, wp.array]:
+        """(outermost, normals) of this step's detection (the same call as PotentialTensionStage.interface)."""
+        return self.outermost, self.normals
+
     def detect_interface(self) -> None:
         """Normals, outermost particles (and, with params.outermost_surface_rows, those made free-surface rows too);
         called by the solver right after eq. 11's detection, so every surface-pressure source sees the same rows."""
