@@ -7,6 +7,7 @@
 #          "--set pressure_preconditioner=multigrid");
 #   bench3d: the 3D benchmark at BENCH3 (1200000 asked: the bench's scaling lands at ~0.87x) particles, with the
 #          multigrid rows, then the cuda variants of the issue-9 and multigrid tests;
+#   second: as first, with the finer boiling example (issue 9 item 7, BOIL_RESOLUTION 120) for the wave example;
 #   first: bench3d's benchmark, then the finer wave example at EXAMPLE_RESOLUTION (34), then bench3d's tests (the
 #          three items of issues 4, 5 and 9 that only a GPU can show, in one call, in order of worth).
 # Each part under its own time limit; results in $OUT (8 files at most).
@@ -27,7 +28,12 @@ tests9() {  # the cuda variants of the tests of the kernels never yet run on a G
     "$R/tests/test_multigrid.py" "$R/tests/test_surface_tension.py" "$R/tests/test_bubbles.py" \
     "$R/tests/test_boiling.py" "$R/tests/test_phase_change.py" -k "cuda" 2>&1 | tee "$OUT/pytest9.log" | tail -6
 }
-case "${PART:?PART = tests | bench | waves | bench3d | first}" in
+boil() {  # the boiling example finer (issue 9 item 7), timed, with its radius plot
+  timeout "${T_BOIL:-240}" python3 "$R/examples/nucleate_boiling.py" --device cuda:0 --resolution "${BOIL_RESOLUTION:-120}" \
+    --stage-path None --h5 /tmp/nb_fine.h5 --verbose 2>&1 | tr "\r" "\n" | grep -E "frame|particles|steps|Error|error" | tail -30 | tee "$OUT/boiling_fine.txt"
+  [ -f /tmp/nb_fine.h5 ] && cp /tmp/nb_fine.h5 "$OUT/" 2>/dev/null
+}
+case "${PART:?PART = tests | bench | waves | bench3d | first | second}" in
   tests)
     nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
     timeout "${T_TESTS:-240}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
@@ -57,6 +63,12 @@ case "${PART:?PART = tests | bench | waves | bench3d | first}" in
     nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
     bench 3 "${BENCH3:-1200000}" 3d "${T_BENCH:-300}"
     EXAMPLE_RESOLUTION=${EXAMPLE_RESOLUTION:-34} example
+    tests9
+    ;;
+  second)  # issue 4's finer example is done (session 5): the 3D bench, the finer boiling example, the issue-9 tests
+    nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
+    bench 3 "${BENCH3:-1200000}" 3d "${T_BENCH:-300}"
+    boil
     tests9
     ;;
 esac
