@@ -29,7 +29,7 @@ tests9() {  # the cuda variants of the tests of the kernels never yet run on a G
     "$R/tests/test_boiling.py" "$R/tests/test_phase_change.py" -k "cuda" 2>&1 | tee "$OUT/pytest9.log" | tail -6
 }
 boil() {  # the boiling example finer (issue 9 item 7), timed, with its radius plot
-  timeout "${T_BOIL:-240}" python3 "$R/examples/nucleate_boiling.py" --device cuda:0 --resolution "${BOIL_RESOLUTION:-120}" \
+  timeout "${T_BOIL:-240}" python3 "$R/examples/nucleate_boiling.py" --device cuda:0 --resolution "${BOIL_RESOLUTION:-120}" --num-frames "${BOIL_FRAMES:-30}" \
     --stage-path None --h5 /tmp/nb_fine.h5 --verbose 2>&1 | tr "\r" "\n" | grep -E "frame|particles|steps|Error|error" | tail -30 | tee "$OUT/boiling_fine.txt"
   [ -f /tmp/nb_fine.h5 ] && cp /tmp/nb_fine.h5 "$OUT/" 2>/dev/null
 }
