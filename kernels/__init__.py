@@ -5,7 +5,7 @@ about twice as fast without it.
 """
 
 from .boiling import remove_escaped_fluid  # issue 9 (engineer C)
-from .bubbles import apply_pressure_gradient_gas  # issue 9
+from .bubbles import apply_pressure_gradient_gas, rasterise_void_distance  # issue 9
 from .collision import apply_collisions
 from .constants import DUMMY, FLUID, WALL, MPSConstants
 from .correction import apply_pressure_gradient
@@ -92,6 +92,7 @@ from .weight import divergence_pair, gradient_pair, weight
 __all__ = [
     "PhaseChangeConstants",  # issue 9 (engineer B)
     "apply_pressure_gradient_gas",
+    "rasterise_void_distance",  # issue 9
     "remove_escaped_fluid",  # issue 9 (engineer C)
     "absorb_interface_heat",
     "mirror_ghost_temperature",

@@ -46,3 +46,51 @@ def apply_pressure_gradient_gas(
         positions,
         velocities,
     )
+
+
+@wp.kernel
+def rasterise_void_distance(
+    points: wp.array2d[wp.float64],
+    dim: int,
+    cell: wp.float64,
+    far: wp.float64,
+    reach: int,
+    origin: wp.vec3i,
+    shape: wp.vec3i,
+    distance: wp.array[wp.float64],
+):
+    """Step 1 of warp_mps.bubbles' model, one particle per thread: the distance [m] from the centre of every cell of
+    the (2 reach + 1)^d cells around the particle's own to the particle, kept where < far as the minimum over
+    particles (atomic; min is exact, so the result does not depend on the order). Float64 and the host reference's
+    operations (warp_mps.bubbles.rasterise_voids), so the void mask is the same. `distance` is the flat C-order grid
+    of `shape` (1 in z for 2D) starting at global cell `origin`, filled with far beforehand."""
+    i = wp.tid()
+    x = points[i, 0]
+    y = points[i, 1]
+    z = wp.float64(0.0)
+    if dim == 3:
+        z = points[i, 2]
+    bx = int(wp.floor(x / cell))
+    by = int(wp.floor(y / cell))
+    bz = int(0)
+    kz = int(0)
+    if dim == 3:
+        bz = int(wp.floor(z / cell))
+        kz = reach
+    half = wp.float64(0.5)
+    for a in range(-reach, reach + 1):
+        cx = bx + a
+        dx = (wp.float64(cx) + half) * cell - x
+        for b in range(-reach, reach + 1):
+            cy = by + b
+            dy = (wp.float64(cy) + half) * cell - y
+            for c in range(-kz, kz + 1):
+                cz = bz + c
+                d2 = dx * dx + dy * dy
+                if dim == 3:
+                    dz = (wp.float64(cz) + half) * cell - z
+                    d2 = d2 + dz * dz
+                d = wp.sqrt(d2)
+                if d < far:
+                    flat = ((cx - origin[0]) * shape[1] + (cy - origin[1])) * shape[2] + (cz - origin[2])
+                    wp.atomic_min(distance, flat, d)

@@ -48,6 +48,29 @@ def test_void_volume_of_a_lattice_hole(dim, radius):
     assert np.abs(voids.centroids[k] - centre).max() < 0.05
 
 
+@pytest.mark.parametrize("dim", [2, 3])
+def test_device_raster_equals_the_host_reference(device, dim):
+    # The solver rasterises on its Warp device (kernels.rasterise_void_distance); find_voids' numpy path is the
+    # reference. Same float64 operations in the same order and an exact min, so on the CPU the distance field is
+    # equal to the bit. On CUDA the compiler may fuse a multiply-add (one rounding less): |difference| <= a few ulp
+    # of the distance (bound 1e-14 relative, 2.2e-16 per rounding); the void mask equal (a cell at a tie within
+    # that is improbable for random points).
+    from warp_mps.bubbles import rasterise_voids
+
+    rng = np.random.default_rng(7)
+    points = rng.uniform(0.0, 30.0 if dim == 2 else 5.0, (3000, dim)) + 0.37
+    args = (points, dim, 0.5, 0.75, 1.0)
+    lo, dist, void = rasterise_voids(*args)
+    lo_d, dist_d, void_d = rasterise_voids(*args, device=device)
+    assert np.array_equal(lo, lo_d)
+    assert np.array_equal(void, void_d)
+    if wp.get_device(device).is_cpu:
+        assert np.array_equal(dist, dist_d)
+    else:
+        assert np.allclose(dist, dist_d, rtol=1e-14, atol=0.0)
+    assert (dist < 1.25).sum() > 2000  # the points cover most of the grid inside its padding: real distances compared
+
+
 def test_void_volume_with_disorder():
     # Particles moved by up to +-0.1 l0: the void ends at the innermost particles, so the measure is low by about
     # the mean inward displacement over the perimeter, ~0.05 l0 x 2 pi R / (pi R^2) = 0.1 / R (measured 7.1 / 3.7 /

@@ -96,13 +96,14 @@ class Voids:
     """(M, d) global cell indices of each bubble's void."""
 
 
-def find_voids(points: np.ndarray, params: MPSParams) -> Voids:
-    """Steps 1-3 of the module docstring on (N, >= d) particle positions [m] (fluid and walls)."""
+def find_voids(points: np.ndarray, params: MPSParams, device=None) -> Voids:
+    """Steps 1-3 of the module docstring on (N, >= d) particle positions [m] (fluid and walls); the raster on the
+    host (device None) or on a Warp device (rasterise_voids: the same result to the bit on the CPU)."""
     dim = params.dim
     l0 = params.particle_spacing
     cell = params.bubble_cell_ratio * l0
     cover = params.bubble_cover_radius * l0
-    lo, dist, void = rasterise_voids(points, dim, cell, cover, l0)
+    lo, dist, void = rasterise_voids(points, dim, cell, cover, l0, device=device)
     labels, count = _label(void)
     sizes = np.bincount(labels.ravel(), minlength=count + 1)
     atmosphere = _border_labels(labels)
@@ -119,12 +120,14 @@ def find_voids(points: np.ndarray, params: MPSParams) -> Voids:
     return Voids(lo, labels, bubbles, atmosphere, volumes, centroids, cells)
 
 
-def rasterise_voids(points: np.ndarray, dim: int, cell: float, cover: float, spacing: float, pad: int = 3):
+def rasterise_voids(points: np.ndarray, dim: int, cell: float, cover: float, spacing: float, pad: int = 3, device=None):
     """Distance field of a particle set on a grid, and the void mask.
 
     Returns (origin index (d,), distance (shape) [m] from each cell centre to the nearest particle, capped at
     cover + cell, void mask = distance > cover). Cells are indexed globally, floor(x / cell), so grids of
-    successive steps line up.
+    successive steps line up. device None: numpy on the host (the reference); a Warp device: the same sums in
+    float64 by kernels.rasterise_void_distance (why: on a GPU the numpy scatter was 70 % of the boiling step, 66 of
+    94 ms at 16k particles on an H100; docs/boiling.md, "The example").
     """
     x = np.asarray(points, dtype=np.float64)[:, :dim]
     k = int(np.ceil(cover / cell)) + 1
@@ -132,6 +135,8 @@ def rasterise_voids(points: np.ndarray, dim: int, cell: float, cover: float, spa
     hi = np.floor(x.max(axis=0) / cell).astype(np.int64) + k + pad + 1
     shape = tuple(int(v) for v in hi - lo)
     far = cover + cell
+    if device is not None:
+        return lo, *_rasterise_on_device(x, dim, cell, far, cover, k, lo, shape, device)
     dist = np.full(shape, far, dtype=np.float64)
     base = np.floor(x / cell).astype(np.int64)
     offsets = np.stack(np.meshgrid(*[np.arange(-k, k + 1)] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
@@ -144,6 +149,26 @@ def rasterise_voids(points: np.ndarray, dim: int, cell: float, cover: float, spa
         flat = np.ravel_multi_index(tuple((idx[near] - lo).T), shape)
         np.minimum.at(dist.reshape(-1), flat, d[near])
     return lo, dist, dist > cover
+
+
+def _rasterise_on_device(x, dim, cell, far, cover, reach, lo, shape, device):
+    import warp as wp
+
+    from .kernels import rasterise_void_distance
+
+    grid = (*shape, 1) if dim == 2 else shape
+    origin = (*(int(v) for v in lo), 0) if dim == 2 else tuple(int(v) for v in lo)
+    distance = wp.full(int(np.prod(grid)), far, dtype=wp.float64, device=device)
+    points = wp.array(np.ascontiguousarray(x), dtype=wp.float64, device=device)
+    wp.launch(
+        rasterise_void_distance,
+        dim=len(x),
+        inputs=[points, dim, float(cell), float(far), reach, wp.vec3i(*origin), wp.vec3i(*grid)],
+        outputs=[distance],
+        device=device,
+    )
+    dist = distance.numpy().reshape(shape)
+    return dist, dist > cover
 
 
 class VapourBubbles:
@@ -185,7 +210,7 @@ class VapourBubbles:
         kinds = s.kinds.numpy()
         active = kinds != INACTIVE
         x = s.positions_star.numpy()[:, : self.dim].astype(np.float64) + s.origin[: self.dim]
-        voids = find_voids(x[active], p)
+        voids = find_voids(x[active], p, device=getattr(s, "device", None))  # host stand-ins in tests: numpy
         lo, labels, candidates, atmosphere = voids.origin, voids.labels, voids.bubbles, voids.atmosphere
         self._add_evaporated_mass()
         new = self._carry(labels, lo, candidates, atmosphere)
