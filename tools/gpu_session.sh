@@ -30,10 +30,10 @@ tests9() {  # the cuda variants of the tests of the kernels never yet run on a G
 }
 boil() {  # the boiling example finer (issue 9 item 7), timed, with its radius plot
   timeout "${T_BOIL:-240}" python3 "$R/examples/nucleate_boiling.py" --device cuda:0 --resolution "${BOIL_RESOLUTION:-120}" --num-frames "${BOIL_FRAMES:-30}" \
-    --stage-path None --h5 /tmp/nb_fine.h5 --verbose 2>&1 | tr "\r" "\n" | grep -E "frame|particles|steps|Error|error" | tail -30 | tee "$OUT/boiling_fine.txt"
+    --stage-path None --h5 /tmp/nb_fine.h5 ${BOIL_PNG:+--png-dir "$OUT/png"} --verbose 2>&1 | tr "\r" "\n" | grep -E "frame|particles|steps|Error|error" | tail -30 | tee "$OUT/boiling_fine.txt"
   [ -f /tmp/nb_fine.h5 ] && cp /tmp/nb_fine.h5 "$OUT/" 2>/dev/null
 }
-case "${PART:?PART = tests | bench | waves | bench3d | first | second}" in
+case "${PART:?PART = tests | bench | waves | bench3d | first | second | boil}" in
   tests)
     nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
     timeout "${T_TESTS:-240}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
@@ -63,6 +63,10 @@ case "${PART:?PART = tests | bench | waves | bench3d | first | second}" in
     nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$OUT/gpu.txt"
     bench 3 "${BENCH3:-1200000}" 3d "${T_BENCH:-300}"
     EXAMPLE_RESOLUTION=${EXAMPLE_RESOLUTION:-34} example
+    tests9
+    ;;
+  boil)  # the finer boiling example (with BOIL_PNG=1 its frames as PNG under $OUT/png), then the issue-9 cuda tests
+    boil
     tests9
     ;;
   second)  # issue 4's finer example is done (session 5): the 3D bench, the finer boiling example, the issue-9 tests
