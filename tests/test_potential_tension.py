@@ -11,9 +11,15 @@ References:
 * Newton's third law: F_ij = -F_ji along r_ij, so the forces on any set of fluid particles (no walls, no other forces)
   sum to zero and so do their moments about any point.
 * A particle deep in a perfect lattice feels no net force (the pairs cancel by symmetry).
+* Surface stress (potential_calibration = "stress"): the Irving-Kirkwood stress of a slab of the lattice, periodic
+  along its surfaces, summed pair by pair, gamma = (1 / 2L) sum_pairs C f (d_t^2 - d_n^2) / r over both surfaces
+  (the bulk's stress is isotropic, so only the surfaces contribute); the orientation average against scipy's
+  adaptive quadrature of the same function.
 
 Tolerances:
 * Lattice sums in float64 against float64 pair counts: 1e-12 relative (round-off of ~1e3 terms).
+* The orientation average (midpoint rule of 2048 points on a function with kinks, second order) against quad:
+  1e-7 relative (the rule's own error is 1e-8).
 * Net force and torque from the kernel in float32: each pair force is summed once into each of two particles and
   the float32 sum of N terms of size F_max rounds to ~N eps F_max; the bound is 1e-5 of sum |F_i| (eps = 6e-8,
   N ~ 30 neighbours, a margin of 5).
@@ -33,10 +39,15 @@ from warp_mps import MPSParams, MPSSolver, ParameterError
 from warp_mps.potential_tension import (
     PotentialTensionStage,
     cohesive_pressure_per_coefficient,
+    cohesive_tension,
     lattice_stiffness,
+    mean_surface_stress_per_coefficient,
+    pair_force,
     potential_coefficient,
     potential_energy,
     surface_energy_per_coefficient,
+    surface_stress_per_coefficient,
+    virial_tension,
     wall_coefficient,
 )
 from warp_mps.scenes import Scene
@@ -87,6 +98,82 @@ def test_wall_coefficient_gives_the_young_dupre_work_of_adhesion(theta):
     p = params(contact_angle=theta)
     work = cut_energy(wall_coefficient(p), p.potential_zero * L0, p.potential_radius * L0)
     assert work == pytest.approx(SIGMA * (1.0 + math.cos(math.radians(theta))), rel=1e-12)
+
+
+def slab_surface_stress(normal, radius: float, zero: float, depth: float = 12.0, periods: int = 6) -> float:
+    """gamma / C [l0^2] of the unit square lattice (cells (i + 1/2, j + 1/2)) cut along the lattice plane of integer
+    `normal` (a, b): the pairs of the slab 0 < x.n < depth, periodic along the tangent t (period periods sqrt(a^2 +
+    b^2), a lattice vector), each counted once: (1 / 2L) sum f (d.t^2 - d.n^2) / r, two surfaces."""
+    n = np.asarray(normal, dtype=np.float64)
+    n /= np.linalg.norm(n)
+    t = np.array([-n[1], n[0]])
+    length = periods * math.hypot(*normal)
+    m = int(depth + length) + 8
+    g = np.array([(i + 0.5, j + 0.5) for i in range(-m, m) for j in range(-m, m)])
+    s, u = g @ n, g @ t
+    eps = 1e-9  # lattice points lie exactly on the slab's bounding lines: keep one copy of each
+    pts = g[(s > eps) & (s < depth - eps) & (u > -eps) & (u < length - eps)]
+    total = 0.0
+    for shift in range(-3, 4):  # images along t: radius < 3 periods
+        d = pts[None, :, :] + shift * length * t - pts[:, None, :]
+        r = np.hypot(d[..., 0], d[..., 1])
+        ok = r > eps
+        rs = np.where(ok, r, 1.0)
+        total += 0.5 * np.where(ok, pair_force(rs, zero, radius) * ((d @ t) ** 2 - (d @ n) ** 2) / rs, 0.0).sum()
+    assert depth > 2.0 * radius  # a bulk between the two surfaces
+    return total / (2.0 * length)
+
+
+@pytest.mark.parametrize("radius_ratio, zero", [(4.0, 2.2), (3.1, 1.0)])
+def test_surface_stress_is_the_kirkwood_buff_stress_of_a_cut_lattice(radius_ratio, zero):
+    for normal in [(0, 1), (1, 1), (1, 2)]:
+        reference = slab_surface_stress(normal, radius_ratio, zero)
+        got = surface_stress_per_coefficient(2, radius_ratio, 1.0, normal=normal, zero=zero)
+        assert got == pytest.approx(reference, rel=1e-12), normal
+    # the stress is not the energy (Shuttleworth): 0.720 of it along the axis at the defaults, docs/boiling.md
+    if (radius_ratio, zero) == (4.0, 2.2):
+        energy = surface_energy_per_coefficient(2, 4.0, 1.0, zero=2.2)
+        assert surface_stress_per_coefficient(2, 4.0, 1.0, zero=2.2) / energy == pytest.approx(0.7201, abs=1e-4)
+
+
+def test_stress_calibration_makes_the_mean_surface_stress_sigma():
+    """potential_calibration = "stress": C times the orientation-averaged surface stress (scipy's quad over the cut's
+    angle, an independent integrator) is sigma; T and the walls' C_lw scale with C, and the energy calibration
+    is Kondo's (the axis's surface energy is sigma)."""
+    from scipy.integrate import quad
+
+    p_energy, p_stress = params(), params(potential_calibration="stress")
+    c = potential_coefficient(p_stress)
+    zero, radius = p_stress.potential_zero * L0, p_stress.potential_radius
+
+    def gamma(theta):
+        return surface_stress_per_coefficient(2, radius, L0, normal=(math.sin(theta), math.cos(theta)), zero=zero)
+
+    kinks = [math.atan2(a, b) for a in range(0, 5) for b in range(1, 5) if 0.0 < math.atan2(a, b) < math.pi / 4]
+    mean = quad(gamma, 0.0, math.pi / 4, points=sorted(set(kinks)), limit=200, epsabs=0.0, epsrel=1e-11)[0]
+    mean /= math.pi / 4
+    assert c * mean == pytest.approx(SIGMA, rel=1e-7)
+    assert mean_surface_stress_per_coefficient(radius, L0, zero=zero) == pytest.approx(mean, rel=1e-7)
+    c_energy = potential_coefficient(p_energy)
+    assert c_energy * surface_energy_per_coefficient(2, radius, L0, zero=zero) == pytest.approx(SIGMA, rel=1e-12)
+    assert c / c_energy == pytest.approx(1.1094, abs=1e-4)  # docs/boiling.md
+    assert cohesive_tension(p_stress) / cohesive_tension(p_energy) == pytest.approx(c / c_energy, rel=1e-12)
+    assert wall_coefficient(p_stress) / c == pytest.approx(wall_coefficient(p_energy) / c_energy, rel=1e-12)
+    with pytest.raises(ParameterError, match="potential_calibration"):
+        params(potential_calibration="surface")
+
+
+def test_virial_tension_of_a_perfect_lattice_is_the_cohesive_tension():
+    """virial_tension (the T the tools read from the particles) on the interior of a lattice patch, float64."""
+    ix = (np.arange(-8, 8) + 0.5) * L0
+    xy = np.array([(x, y) for x in ix for y in ix])
+    x = np.zeros((len(xy), 3))
+    x[:, :2] = xy
+    deep = np.max(np.abs(xy), axis=1) < 3.0 * L0  # farther than r_e from every edge
+    for cal in ("energy", "stress"):
+        p = params(potential_calibration=cal)
+        t = virial_tension(x, np.zeros(len(x), np.int8), p, deep)
+        assert np.allclose(t, cohesive_tension(p), rtol=1e-12, atol=0.0)
 
 
 def test_lattice_relations_are_what_the_model_uses():
@@ -223,19 +310,20 @@ def test_default_potential_has_no_unstable_lattice_mode_and_kondos_has():
     assert smallest(p.potential_radius, 1.0) < -1.0
 
 
-def _drop_run(resolution: float, end_time: float, device) -> dict:
-    """The Laplace drop (R = 1 mm, water at 100 C with its own viscosity, zero gravity) under the potential, steps of
-    1e-5 s (0.4 of the capillary limit at R/l0 = 16; an adaptive step moves eq. 10's density-source pressure, ~1/dt^2,
-    by +-70 % of sigma/R each time the step changes); frames every 1 ms, averages over t >= 5 ms."""
+def _drop_run(resolution: float, end_time: float, device, radius: float = 1.0e-3, calibration: str = "energy") -> dict:
+    """The Laplace drop (R = 1 mm unless given, water at 100 C with its own viscosity, zero gravity) under the
+    potential, steps of 1e-5 s (0.4 of the capillary limit at l0 = 62.5 um; an adaptive step moves eq. 10's
+    density-source pressure, ~1/dt^2, by +-70 % of sigma/R each time the step changes); frames every 1 ms, averages
+    over t >= 5 ms."""
     from warp_mps.surface_tension import static_drop
 
-    radius = 1.0e-3
     p = MPSParams(
         particle_spacing=radius / resolution,
         density=RHO,
         kinematic_viscosity=2.94e-7,
         surface_tension=SIGMA,
         surface_tension_model="potential",
+        potential_calibration=calibration,
         fixed_time_step=1.0e-5,
     )
     solver = MPSSolver(static_drop(p, radius), p, device=device)
@@ -253,9 +341,7 @@ def _drop_run(resolution: float, end_time: float, device) -> dict:
     from scipy.spatial import cKDTree
 
     counts = np.array([len(c) for c in cKDTree(x).query_ball_point(x, 2.1 * p.particle_spacing)]) - 1
-    tension = potential_coefficient(p) * cohesive_pressure_per_coefficient(
-        2, p.potential_radius, p.particle_spacing, zero=p.potential_zero * p.particle_spacing
-    )
+    tension = cohesive_tension(p)
     return {
         "jump": (np.mean(pressures) - tension) / (SIGMA / radius),
         "scatter": max(scatter),
@@ -286,6 +372,19 @@ def test_laplace_drop_at_water_viscosity_for_100_ms(device):
     deformation r = R + a cos 2 theta reads a / (R sqrt 2), so a < 0.14 R (measured up to 0.058 at 83 ms); the drops
     that broke up read 0.15-0.53."""
     check_drop(_drop_run(16.0, 0.1, device), scatter=0.1)
+
+
+@pytest.mark.slow
+def test_laplace_jump_within_5_percent_with_the_stress_calibration(device):
+    """Issue 9, item 2 with potential_calibration = "stress": R = 2 mm, R/l0 = 32 (l0 = 62.5 um), water's own
+    viscosity, 100 ms (~6 min on a CPU): (P_in - T) / (sigma/R) within the issue's 5 % (measured 1.0047, T the
+    lattice's cohesive tension), the drop in one piece and round (scatter below 0.05: measured 0.017 at most, the
+    starting disc's 0.008 and its rearrangement). The reference T is itself known to about 1 % (docs/boiling.md),
+    0.3 sigma/R at this size: the test holds the measured figure, not more."""
+    out = _drop_run(32.0, 0.1, device, radius=2.0e-3, calibration="stress")
+    assert out["strays"] == 0
+    assert out["scatter"] < 0.05
+    assert abs(out["jump"] - 1.0) < 0.05
 
 
 @pytest.mark.slow

@@ -63,6 +63,11 @@ def run(args) -> dict:
         outer = solver.surface_tension.outermost.numpy().astype(bool)  # the interface particles (cone test)
         if not outer.any():  # every particle left the interface test (a burst drop): no radius to measure
             outer = surface
+        virial = np.nan  # the pair tension the interior carries, from its own configuration (potential model)
+        if p.surface_tension_model == "potential":
+            from warp_mps.potential_tension import virial_tension
+
+            virial = float(virial_tension(snap["positions"], snap["kinds"], p, inner).mean()) / laplace
         speed = np.linalg.norm(snap["velocities"], axis=1)
         drift = snap["velocities"][:, :2].mean(axis=0)  # the drop's centroid velocity (zero: momentum is zero)
         rows.append(
@@ -73,12 +78,14 @@ def run(args) -> dict:
                 float(speed.max()),
                 float(np.linalg.norm(drift)),
                 float(np.linalg.norm(snap["velocities"][:, :2] - drift, axis=1).max()),
+                virial,
             )
         )
-        t, pr, scatter, umax, udrift, urel = rows[-1]
+        t, pr, scatter, umax, udrift, urel, vir = rows[-1]
+        extra = "" if np.isnan(vir) else f"  (P_in - T_vir) / (sigma/R) = {pr - vir:.4f}"
         print(
-            f"t = {t * 1e3:6.2f} ms  P_in / (sigma/R) = {pr:.4f}  radius scatter {scatter:.4f}  max|u| = {umax:.4g} m/s"
-            f"  (centroid {udrift:.3g}, max|u - u_c| {urel:.3g})"
+            f"t = {t * 1e3:6.2f} ms  P_in / (sigma/R) = {pr:.4f}{extra}  radius scatter {scatter:.4f}  "
+            f"max|u| = {umax:.4g} m/s  (centroid {udrift:.3g}, max|u - u_c| {urel:.3g})"
         )
     wall = time.perf_counter() - t0
     a = np.array(rows)
@@ -109,17 +116,24 @@ def run(args) -> dict:
         if p.surface_tension_model == "potential":
             # the pressure also carries the potential's cohesive tension T (docs/boiling.md, "Inter-particle
             # potential"): the jump sigma / R is P_in - P_flat, measured from two drops of the same l0
-            from warp_mps.potential_tension import cohesive_pressure_per_coefficient, potential_coefficient
+            # and, frame by frame, the virial tension T_vir of the interior's own configuration
+            from warp_mps.potential_tension import cohesive_tension
 
-            tension = potential_coefficient(p) * cohesive_pressure_per_coefficient(
-                2, p.potential_radius, p.particle_spacing, zero=p.potential_zero * p.particle_spacing
-            )
+            tension = cohesive_tension(p)
             out["tension"] = tension
             out["jump"] = (out["pressure_pa"] - tension) / laplace
+            excess = a[late, 1] - a[late, 6]
+            out["virial"] = float(a[late, 6].mean()) * laplace
+            out["jump_virial"] = float(excess.mean())
+            out["jump_virial_std"] = float(excess.std())
             print(
-                f"potential: P_in = {out['pressure_pa']:.2f} Pa (std {out['pressure_std'] * laplace:.2f}), sigma/R = "
-                f"{laplace:.2f} Pa, the lattice's cohesive tension T = {tension:.2f} Pa: (P_in - T) / (sigma/R) = "
-                f"{out['jump']:.4f}"
+                f"potential ({p.potential_calibration} calibration): P_in = {out['pressure_pa']:.2f} Pa (std "
+                f"{out['pressure_std'] * laplace:.2f}), sigma/R = {laplace:.2f} Pa, the lattice's cohesive tension "
+                f"T = {tension:.2f} Pa: (P_in - T) / (sigma/R) = {out['jump']:.4f}"
+            )
+            print(
+                f"  interior virial tension T_vir = {out['virial']:.2f} Pa (lattice T {tension:.2f}): "
+                f"(P_in - T_vir) / (sigma/R) = {out['jump_virial']:.4f} (frame std {out['jump_virial_std']:.4f})"
             )
     return out
 

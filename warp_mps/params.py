@@ -20,6 +20,7 @@ __all__ = [
     "PRESSURE_SOURCES",
     "PRESSURE_PRECONDITIONERS",
     "SURFACE_TENSION_MODELS",
+    "POTENTIAL_CALIBRATIONS",
 ]
 
 
@@ -37,6 +38,9 @@ PRESSURE_PRECONDITIONERS = ("jacobi", "multigrid")
 
 SURFACE_TENSION_MODELS = ("curvature", "potential")
 """Values of MPSParams.surface_tension_model (issue 9): engineer A's curvature, Kondo et al. 2007's potential."""
+POTENTIAL_CALIBRATIONS = ("energy", "stress")
+"""Values of MPSParams.potential_calibration (issue 9, item 2): C from the cut lattice's surface energy (Kondo et al.
+2007) or from its orientation-averaged surface stress (warp_mps.potential_tension)."""
 
 
 class ParameterError(ValueError):
@@ -255,6 +259,12 @@ class MPSParams:
     l0 shear), which eq. 10 does not hold at P = 0 surface rows: a drop at water's viscosity does not settle. At r_e
     = 4 l0, r_0 = 2.1-2.35 l0 both branches are stable and the lattice still pulls together (T > 0);
     tools/potential_stability.py, docs/boiling.md."""
+    potential_calibration: str = "energy"
+    """What sigma sets in the potential's coefficient C: "energy" (Kondo et al. 2007: the surface energy of a perfect
+    lattice cut along an axis equals sigma) or "stress" (the Kirkwood-Buff surface stress of the cut lattice, averaged
+    over the cut's orientation, equals sigma: the mechanical tension that a round drop's Laplace jump follows; 1.109x
+    the energy's C at the defaults). The walls keep C_lw = C (1 + cos contact_angle) / 2 under either.
+    warp_mps.potential_tension.potential_coefficient, docs/boiling.md."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -368,6 +378,11 @@ class MPSParams:
             raise ParameterError(
                 f"surface_tension_model = {self.surface_tension_model!r}: allowed values are "
                 + ", ".join(repr(m) for m in SURFACE_TENSION_MODELS)
+            )
+        if self.potential_calibration not in POTENTIAL_CALIBRATIONS:
+            raise ParameterError(
+                f"potential_calibration = {self.potential_calibration!r}: allowed values are "
+                + ", ".join(repr(m) for m in POTENTIAL_CALIBRATIONS)
             )
         _check_range("potential_radius", self.potential_radius, 1.5, 6.0)
         _check_range("potential_zero", self.potential_zero, 0.5, 6.0)

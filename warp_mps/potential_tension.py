@@ -9,6 +9,19 @@ C_lw = C (1 + cos theta) / 2 at the walls (Young-Dupre). The free-surface rows o
 p_b): the capillary pressure is carried by the pressure field that eq. 10 builds against the pull of the surface
 layer. docs/boiling.md, "Inter-particle potential".
 
+Calibration (MPSParams.potential_calibration). Kondo et al. set C so that the surface *energy* of the cut lattice is
+sigma ("energy", the default). The Laplace jump of a drop at rest is set by the surface *stress*, the mechanical
+tension (Kirkwood-Buff): by the virial theorem the total stress of a free body at rest integrates to zero, so the
+interior's mean normal stress times the area balances the line integral of the surface stress, dP = <gamma> / R.
+For a fluid whose molecules rearrange freely the two are equal; for particles held in a lattice-like order they
+are not (Shuttleworth 1950, Proc. Phys. Soc. A 63, 444: gamma = sigma + d sigma / d strain): here gamma is 0.720 of
+the energy along a lattice axis, 1.037 along the diagonal, 0.901 averaged over the orientations a round drop
+exposes (surface_stress_per_coefficient, mean_surface_stress_per_coefficient). "stress" sets C so that this average
+is sigma (C 1.109x the energy's). The bulk tension T = C cohesive_pressure_per_coefficient scales with C
+(cohesive_tension); the tension of the configuration itself, which drifts from the lattice's as the particles
+rearrange, is virial_tension. The walls keep C_lw = C (1 + cos theta) / 2: a common factor on every pair force
+leaves the shape at rest (and so the contact angle) unchanged, only the ratio C_lw / C sets it.
+
 One launch per step on device arrays, graph-safe.
 """
 
@@ -32,6 +45,10 @@ __all__ = [
     "balanced_zero",
     "lattice_stiffness",
     "surface_energy_per_coefficient",
+    "surface_stress_per_coefficient",
+    "mean_surface_stress_per_coefficient",
+    "cohesive_tension",
+    "virial_tension",
     "cohesive_pressure_per_coefficient",
 ]
 
@@ -97,6 +114,55 @@ def surface_energy_per_coefficient(
     return float((e * np.abs(v @ n)).sum() / (4.0 * spacing**dim))
 
 
+def surface_stress_per_coefficient(
+    dim: int, radius_ratio: float, spacing: float, normal=None, zero: float | None = None
+) -> float:
+    """gamma / C: the Kirkwood-Buff surface stress of a perfect lattice cut along the plane of unit `normal` (default
+    a lattice axis) [m^(4-d)], the mechanical tension of the cut surface (the excess of the tangential over the normal
+    stress, integrated across it; Kirkwood & Buff 1949, Irving & Kirkwood 1950).
+
+    The pair stress of a lattice region is S = (1/A) sum_pairs C f(r) v v^T / r (tension > 0, f = (r - r_0)(r_e - r)),
+    isotropic in the bulk. Cutting removes the pairs that cross the plane, |v.n| / l0^d of offset v per unit area, each
+    of which the half-sums of the particles left had counted with weight 1/2: gamma = -(C / (4 l0^d)) sum_v |v.n|
+    f(|v|) (|v_t|^2 / (d - 1) - (v.n)^2) / |v| (v_t the tangential part: in 3D the mean of the two tangential
+    stresses). For a fluid (pairs free to rearrange) gamma equals the surface energy; for particles held in a lattice
+    it need not (Shuttleworth 1950): 0.720 of surface_energy_per_coefficient along an axis at the defaults,
+    1.037 along the diagonal."""
+    v = lattice_offsets(dim, radius_ratio, spacing)
+    n = np.zeros(dim)
+    if normal is None:
+        n[-1] = 1.0
+    else:
+        n = np.asarray(normal, dtype=np.float64)[:dim]
+        n = n / np.linalg.norm(n)
+    r = np.linalg.norm(v, axis=1)
+    vn = v @ n
+    f = pair_force(r, spacing if zero is None else zero, radius_ratio * spacing)
+    tangential = (r * r - vn * vn) / (dim - 1)
+    return float(-(np.abs(vn) * f * (tangential - vn * vn) / r).sum() / (4.0 * spacing**dim))
+
+
+def mean_surface_stress_per_coefficient(
+    radius_ratio: float, spacing: float, zero: float | None = None, samples: int = 2048
+) -> float:
+    """<gamma> / C [m^2]: surface_stress_per_coefficient of the square lattice averaged over the cut's orientation
+    (2D), the tension that a round drop's Laplace jump follows. By the virial theorem a body at rest with a free
+    boundary has zero total stress, int sigma dA = 0; its trace splits into the interior's mean normal stress,
+    -2 dP pi R^2, and the surface's line tension, the integral of gamma(theta) ds = 2 pi R <gamma>: dP = <gamma> / R
+    (up to O(l0 / R)). The average runs over theta in [0, pi/4] (the lattice's symmetry), midpoint rule of `samples`
+    points (gamma(theta) has kinks where a lattice offset lies in the cut, so the rule is second order: 1e-8
+    relative at 2048). 0.901 of the axis's surface energy at the defaults (r_e = 4 l0, r_0 = 2.2 l0)."""
+    theta = (np.arange(samples) + 0.5) * (0.25 * math.pi / samples)
+    return float(
+        np.mean(
+            [
+                surface_stress_per_coefficient(2, radius_ratio, spacing, normal=(math.sin(t), math.cos(t)), zero=zero)
+                for t in theta
+            ]
+        )
+    )
+
+
 def cohesive_pressure_per_coefficient(
     dim: int, radius_ratio: float, spacing: float, zero: float | None = None
 ) -> float:
@@ -113,11 +179,53 @@ def cohesive_pressure_per_coefficient(
 
 def potential_coefficient(params) -> float:
     """C of the fluid-fluid pairs [N/m^3 in 2D, N/m^2 in 3D]: sigma over the lattice's surface energy per unit C
-    (surface_energy_per_coefficient along a lattice axis, r_e = potential_radius l0, r_0 = potential_zero l0)."""
+    (params.potential_calibration = "energy": surface_energy_per_coefficient along a lattice axis, Kondo et al.) or
+    over its orientation-averaged surface stress ("stress": mean_surface_stress_per_coefficient, 2D only); r_e =
+    potential_radius l0, r_0 = potential_zero l0."""
     l0 = params.particle_spacing
-    return params.surface_tension / surface_energy_per_coefficient(
+    zero = params.potential_zero * l0
+    if getattr(params, "potential_calibration", "energy") == "stress":
+        if params.dim != 2:
+            raise ValueError('potential_calibration = "stress" is computed for 2D lattices only')
+        return params.surface_tension / mean_surface_stress_per_coefficient(params.potential_radius, l0, zero=zero)
+    return params.surface_tension / surface_energy_per_coefficient(params.dim, params.potential_radius, l0, zero=zero)
+
+
+def cohesive_tension(params) -> float:
+    """T [Pa]: the bulk's cohesive tension C cohesive_pressure_per_coefficient for the run's C (either calibration),
+    the interior pressure of a flat layer at rest, from which a drop's Laplace jump is measured."""
+    l0 = params.particle_spacing
+    return potential_coefficient(params) * cohesive_pressure_per_coefficient(
         params.dim, params.potential_radius, l0, zero=params.potential_zero * l0
     )
+
+
+def virial_tension(positions, kinds, params, which=None) -> np.ndarray:
+    """The pair tension of the actual configuration, T_i = C sum_j f(r_ij) r_ij / (2 d l0^d) [Pa] (the isotropic
+    part of the pair stress, each particle of volume l0^d, half of each pair's virial to each; fluid neighbours j),
+    at the particles `which` (bool mask or indices; all fluid when None); host-side (scipy cKDTree), for tools and
+    tests. On a perfect lattice it is cohesive_tension; in a drop whose particles rearranged it is the tension the
+    interior's eq. 10 pressure actually carries."""
+    from scipy.spatial import cKDTree
+
+    l0 = params.particle_spacing
+    x = np.asarray(positions, dtype=np.float64)[:, : params.dim]
+    fluid = np.asarray(kinds) == 0
+    if which is None:
+        idx = np.flatnonzero(fluid)
+    else:
+        which = np.asarray(which)
+        idx = np.flatnonzero(which) if which.dtype == bool else which.astype(np.int64)
+    xf = x[fluid]
+    radius = params.potential_radius * l0
+    zero = params.potential_zero * l0
+    c = potential_coefficient(params)
+    out = np.empty(len(idx))
+    for k, near in enumerate(cKDTree(xf).query_ball_point(x[idx], radius)):
+        d = np.linalg.norm(xf[near] - x[idx[k]], axis=1)
+        d = d[d > 0.0]
+        out[k] = c * (pair_force(d, zero, radius) * d).sum() / (2.0 * params.dim * l0**params.dim)
+    return out
 
 
 def wall_coefficient(params, contact_angle: float | None = None) -> float:
