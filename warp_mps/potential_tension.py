@@ -15,9 +15,9 @@ tension (Kirkwood-Buff): by the virial theorem the total stress of a free body a
 interior's mean normal stress times the area balances the line integral of the surface stress, dP = <gamma> / R.
 For a fluid whose molecules rearrange freely the two are equal; for particles held in a lattice-like order they
 are not (Shuttleworth 1950, Proc. Phys. Soc. A 63, 444: gamma = sigma + d sigma / d strain): here gamma is 0.720 of
-the energy along a lattice axis, 1.037 along the diagonal, 0.901 averaged over the orientations a round drop
-exposes (surface_stress_per_coefficient, mean_surface_stress_per_coefficient). "stress" sets C so that this average
-is sigma (C 1.109x the energy's). The bulk tension T = C cohesive_pressure_per_coefficient scales with C
+the axis's surface energy along a lattice axis, 1.026 along the diagonal, 0.901 averaged over the orientations a
+round drop exposes (surface_stress_per_coefficient, mean_surface_stress_per_coefficient). "stress" sets C so that
+this average is sigma (C 1.109x the energy's). The bulk tension T = C cohesive_pressure_per_coefficient scales with C
 (cohesive_tension); the tension of the configuration itself, which drifts from the lattice's as the particles
 rearrange, is virial_tension. The walls keep C_lw = C (1 + cos theta) / 2: a common factor on every pair force
 leaves the shape at rest (and so the contact angle) unchanged, only the ratio C_lw / C sets it.
@@ -127,7 +127,7 @@ def surface_stress_per_coefficient(
     f(|v|) (|v_t|^2 / (d - 1) - (v.n)^2) / |v| (v_t the tangential part: in 3D the mean of the two tangential
     stresses). For a fluid (pairs free to rearrange) gamma equals the surface energy; for particles held in a lattice
     it need not (Shuttleworth 1950): 0.720 of surface_energy_per_coefficient along an axis at the defaults,
-    1.037 along the diagonal."""
+    1.037 of it along the diagonal (the energy is nearly isotropic, the stress is not)."""
     v = lattice_offsets(dim, radius_ratio, spacing)
     n = np.zeros(dim)
     if normal is None:
