@@ -233,6 +233,10 @@ BAD_PARAMS = {
     "surface_tension_model": ("csf", "surface_tension_model = 'csf': allowed values are 'curvature', 'potential'"),
     "potential_radius": (1.0, "potential_radius = 1.0: allowed range is [1.5, 6]"),
     "potential_zero": (0.1, "potential_zero = 0.1: allowed range is [0.5, 6]"),
+    "potential_calibration": (
+        "surface",
+        "potential_calibration = 'surface': allowed values are 'energy', 'stress'",
+    ),
     # issue 9 (engineer C, second slice)
     "bubble_keep_fragment_vapour": (1, "bubble_keep_fragment_vapour = 1: allowed values are True, False"),
     # issue 5: multigrid preconditioner

@@ -380,7 +380,8 @@ def test_laplace_jump_within_5_percent_with_the_stress_calibration(device):
     viscosity, 100 ms (~6 min on a CPU): (P_in - T) / (sigma/R) within the issue's 5 % (measured 1.0047, T the
     lattice's cohesive tension), the drop in one piece and round (scatter below 0.05: measured 0.017 at most, the
     starting disc's 0.008 and its rearrangement). The reference T is itself known to about 1 % (docs/boiling.md),
-    0.3 sigma/R at this size: the test holds the measured figure, not more."""
+    0.3 sigma/R at this size, and the same run at R/l0 = 24 reads 1.08, at 16 1.16: the test holds the measured
+    figure at the one size that passes, not more."""
     out = _drop_run(32.0, 0.1, device, radius=2.0e-3, calibration="stress")
     assert out["strays"] == 0
     assert out["scatter"] < 0.05
