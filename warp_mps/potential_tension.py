@@ -21,8 +21,9 @@ this average is sigma (C 1.109x the energy's). The bulk tension T = C cohesive_p
 (cohesive_tension); the tension of the configuration itself, which drifts from the lattice's as the particles
 rearrange, is virial_tension. The walls keep C_lw = C (1 + cos theta) / 2: a common factor on every pair force
 leaves the shape at rest (and so the contact angle) unchanged, only the ratio C_lw / C sets it. Measured at water's
-viscosity (docs/boiling.md): "stress" reads the jump within 5 % at R/l0 = 32 only (1.08 at 24, 1.16 at 16; T, 13-28
-sigma/R there, is known to ~1 %), and the 45 deg contact angle's area measure 5-7.5 deg off; "energy" stays default.
+viscosity (docs/boiling.md): "stress" reads the jump within 5 % once, at R/l0 = 32 with 1e-5 s steps (0.91 with
+8e-6 s, 1.08 at 24, 1.16 at 16; T, 13-28 sigma/R there, is known to ~1 %), and the 45 deg contact angle's area
+measure 5-7.5 deg off; "energy" stays the default.
 
 One launch per step on device arrays, graph-safe.
 """
