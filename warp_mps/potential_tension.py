@@ -97,6 +97,16 @@ def lattice_stiffness(wavevector, radius_ratio: float, zero: float = 1.0) -> np.
     return (k * (1.0 - np.cos(v @ np.asarray(wavevector, dtype=np.float64)))[:, None, None]).sum(axis=0)
 
 
+def _unit_normal(dim: int, normal) -> np.ndarray:
+    """The cut's unit normal: `normal` normalised, or the last lattice axis if None."""
+    if normal is None:
+        n = np.zeros(dim)
+        n[-1] = 1.0
+        return n
+    n = np.asarray(normal, dtype=np.float64)[:dim]
+    return n / np.linalg.norm(n)
+
+
 def surface_energy_per_coefficient(
     dim: int, radius_ratio: float, spacing: float, normal=None, zero: float | None = None
 ) -> float:
@@ -106,12 +116,7 @@ def surface_energy_per_coefficient(
     area, |v.n| / l0^d pairs of offset v cross, so 2 sigma = (1/2) sum_v P(|v|) |v.n| / l0^d (each pair counted
     once, the sum running over v and -v): sigma = C sum_v P(|v|)/C |v.n| / (4 l0^d)."""
     v = lattice_offsets(dim, radius_ratio, spacing)
-    n = np.zeros(dim)
-    if normal is None:
-        n[-1] = 1.0
-    else:
-        n = np.asarray(normal, dtype=np.float64)[:dim]
-        n = n / np.linalg.norm(n)
+    n = _unit_normal(dim, normal)
     r = np.linalg.norm(v, axis=1)
     e = potential_energy(r, spacing if zero is None else zero, radius_ratio * spacing)
     return float((e * np.abs(v @ n)).sum() / (4.0 * spacing**dim))
@@ -132,12 +137,7 @@ def surface_stress_per_coefficient(
     it need not (Shuttleworth 1950): 0.720 of surface_energy_per_coefficient along an axis at the defaults,
     1.037 of it along the diagonal (the energy is nearly isotropic, the stress is not)."""
     v = lattice_offsets(dim, radius_ratio, spacing)
-    n = np.zeros(dim)
-    if normal is None:
-        n[-1] = 1.0
-    else:
-        n = np.asarray(normal, dtype=np.float64)[:dim]
-        n = n / np.linalg.norm(n)
+    n = _unit_normal(dim, normal)
     r = np.linalg.norm(v, axis=1)
     vn = v @ n
     f = pair_force(r, spacing if zero is None else zero, radius_ratio * spacing)
