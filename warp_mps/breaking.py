@@ -43,10 +43,14 @@ from .analysis import main_body
 __all__ = [
     "BreakingResult",
     "Crest",
+    "LEGACY",
+    "arrival_time",
     "bed_height",
     "classify_breaking",
     "front_angular_velocity",
+    "gap_columns",
     "overturning_length",
+    "running_median",
     "surface_crests",
     "surface_profile",
 ]
@@ -81,6 +85,42 @@ def surface_profile(x: np.ndarray, y: np.ndarray, spacing: float) -> tuple[np.nd
     return (cols[starts] + 0.5) * spacing, np.maximum.reduceat(ys, starts)
 
 
+def running_median(values: np.ndarray, half_width: int) -> np.ndarray:
+    """Median over the 2 half_width + 1 neighbours (fewer at the ends); half_width 0 returns the values."""
+    if half_width <= 0:
+        return np.asarray(values, dtype=float)
+    n = len(values)
+    padded = np.pad(np.asarray(values, dtype=float), half_width, constant_values=np.nan)
+    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half_width + 1)
+    return np.nanmedian(windows, axis=1)[:n]
+
+
+def arrival_time(
+    x,
+    *,
+    depth: float,
+    toe: float,
+    slope: float,
+    wave_height: float = 0.0,
+    gravity: float = 9.81,
+    wavemaker_x: float = 0.0,
+):
+    """Earliest time [s] a wave from the wavemaker (at wavemaker_x, moving from t = 0) can be at x [m]:
+    int dx / c_max(x) with c_max = sqrt(g (d(x) + H)), which bounds the linear phase and group speeds at every
+    depth (omega / k <= sqrt(g d)) and the celerity of a solitary wave or bore of crest elevation up to H. In
+    closed form over the flat bed and the uniform slope; inf where d + H <= 0."""
+    x = np.asarray(x, dtype=float)
+    total = depth + wave_height
+    flat = (np.minimum(x, toe) - wavemaker_x) / math.sqrt(gravity * total)
+    if slope <= 0.0:
+        return np.maximum(flat, 0.0)
+    rest = total - slope * np.maximum(x - toe, 0.0)
+    beach = np.where(
+        rest > 0.0, 2.0 / (slope * math.sqrt(gravity)) * (math.sqrt(total) - np.sqrt(np.maximum(rest, 0.0))), np.inf
+    )
+    return np.maximum(flat, 0.0) + beach
+
+
 def surface_crests(
     positions,
     velocities,
@@ -94,16 +134,22 @@ def surface_crests(
     min_prominence,
     gravity=9.81,
     x_min=-np.inf,
+    smooth=2,
+    crest_velocity="median",
 ):
     """The wave crests of the main body between x_min and where the still water is 2 l0 deep, seaward first.
 
-    A crest is a column whose top is the highest within +-2 columns (the first of a flat top; both neighbours
-    present), above the still-water level, and at least `min_prominence` [m] above the lowest top within half a
-    wavelength seaward.
+    The surface profile (top of each l0 column) is first replaced by its running median over 2 smooth + 1
+    columns (smooth = 0: the raw tops). A crest is a column whose (smoothed) top is the highest within +-2
+    columns (the first of a flat top; both neighbours present), above the still-water level, and at least
+    `min_prominence` [m] above the lowest top within half a wavelength seaward. Its velocity u is the median
+    horizontal velocity of its top layer: the particles within 1.5 l0 of the crest column's centre (3 columns)
+    and less than 1.5 l0 below the smoothed top (crest_velocity="max": their largest, the first detector's).
     """
     x, y = positions[body, 0], positions[body, 1]
     u = velocities[body, 0]
     cx, top = surface_profile(x, y, spacing)
+    top = running_median(top, smooth)
     eta = top + 0.5 * spacing - depth
     n = len(cx)
     # seaward of where the still water is 2 l0 deep: shoreward of it a "crest" is the swash's leading edge, which
@@ -125,34 +171,59 @@ def surface_crests(
             continue
         d = depth - float(bed_height(np.array([cx[k]]), toe, slope)[0])
         near = (np.abs(x - cx[k]) <= 1.5 * spacing) & (y > top[k] - 1.5 * spacing)
-        crest_u = float(np.max(u[near]))
+        if not near.any():
+            continue
+        crest_u = float(np.median(u[near]) if crest_velocity == "median" else np.max(u[near]))
         c = math.sqrt(gravity * max(d + eta[k], spacing))
         found.append(Crest(float(cx[k]), float(eta[k]), trough, crest_u, c, d))
     return found
 
 
-def overturning_length(positions, body, spacing, *, gap: float = 2.0, y_min: float | None = None) -> float:
-    """Horizontal extent [m] of the columns (width l0) where body fluid lies above an empty vertical gap of at
-    least `gap` l0 (air under a jet), counting only fluid above y_min."""
+def gap_columns(positions, body, spacing, *, gap: float = 3.0, y_min: float | None = None):
+    """(column centres [m], in increasing x) of the columns of width l0 where body fluid lies above an empty
+    vertical gap of at least `gap` l0 (air under a jet), counting only fluid above y_min."""
     x, y = positions[body, 0], positions[body, 1]
     cols = np.floor(x / spacing).astype(np.int64)
     order = np.lexsort((y, cols))
     cols, ys = cols[order], y[order]
-    count = 0
-    start = 0
-    n = len(cols)
-    while start < n:
-        end = start
-        while end < n and cols[end] == cols[start]:
-            end += 1
+    found = []
+    starts = np.flatnonzero(np.r_[True, np.diff(cols) != 0])
+    for start, end in zip(starts, np.r_[starts[1:], len(cols)], strict=True):
         yc = ys[start:end]
         if len(yc) > 1:
-            gaps = np.diff(yc)
-            big = np.flatnonzero(gaps >= gap * spacing)
+            big = np.flatnonzero(np.diff(yc) >= gap * spacing)
             if len(big) and (y_min is None or yc[big[-1] + 1] > y_min):
-                count += 1
-        start = end
-    return count * spacing
+                found.append((cols[start] + 0.5) * spacing)
+    return np.array(found)
+
+
+def overturning_length(
+    positions,
+    body,
+    spacing,
+    *,
+    gap: float = 2.0,
+    y_min: float | None = None,
+    window: tuple[float, float] | None = None,
+    max_hole: int | None = None,
+) -> float:
+    """Horizontal extent [m] of the columns (width l0) where body fluid lies above an empty vertical gap of at
+    least `gap` l0 (air under a jet), counting only fluid above y_min.
+
+    With max_hole=None (the first detector) every such column of the body counts, wherever it is. With max_hole
+    = m, only the longest run of such columns counts, a run allowing up to m columns without a gap between two
+    with one (a jet one or two particles thick leaves some l0 columns without a particle); its length is its
+    number of gap columns times l0. window=(x_lo, x_hi): only columns with centres inside it count.
+    """
+    cols = gap_columns(positions, body, spacing, gap=gap, y_min=y_min)
+    if window is not None:
+        cols = cols[(cols >= window[0]) & (cols <= window[1])]
+    if max_hole is None or len(cols) == 0:
+        return len(cols) * spacing
+    index = np.round(cols / spacing - 0.5).astype(np.int64)
+    breaks = np.flatnonzero(np.diff(index) > max_hole + 1)
+    runs = np.diff(np.r_[0, breaks + 1, len(index)])
+    return int(runs.max()) * spacing
 
 
 def front_angular_velocity(positions, velocities, body, *, crest_x: float, half_width: float, still_level: float):
@@ -185,6 +256,21 @@ class BreakingResult:
     """largest rotation angle of the front within one period after onset [rad] (-int Omega dt)"""
     kind_rotation: str = "none"
     """the type by the front's rotation: plunging if rotation >= pi/2"""
+    arrival: float = float("nan")
+    """earliest time the wave can be at the breaking point [s] (`arrival_time`; nan without the gate)"""
+    crest_speed: float = float("nan")
+    """u / c of the breaking crest at onset"""
+
+
+LEGACY = {
+    "arrival": False,
+    "smooth": 0,
+    "crest_velocity": "max",
+    "min_age": 0.0,
+    "jet_window": None,
+    "max_hole": None,
+}
+"""classify_breaking's keyword arguments that give the first detector (session 5), for comparisons."""
 
 
 def classify_breaking(
@@ -202,29 +288,112 @@ def classify_breaking(
     gap=3.0,
     onset_ratio=0.85,
     rotation=0.5 * math.pi,
+    arrival=True,
+    wavemaker_x=0.0,
+    gravity=9.81,
+    smooth=2,
+    crest_velocity="median",
+    min_age=0.125,
+    speed_range=(0.5, 1.5),
+    jet_window=(2.0, 4.0),
+    max_hole=1,
 ):
     """Scan frames [(time, positions, velocities, kinds)] from t_min on: onset, breaking point and type.
 
     Crests count when they rise 1.5 l0, or a quarter of `wave_height` [m] if given, above the seaward trough
-    (the disordered surface layer makes bumps of about one l0).
+    (the disordered surface layer makes bumps of about one l0). The rules against particle-scale splashes (the
+    module docstring says why; `LEGACY` switches them all off):
+    - arrival: a crest at x counts only from `arrival_time(x)` on (wavemaker at wavemaker_x, moving from t = 0);
+    - smooth, crest_velocity: the profile's running median over 2 smooth + 1 columns, the crest's u the median
+      of its top layer;
+    - min_age, speed_range: the crest has been followed from frame to frame for at least min_age periods, and
+      over the last min_age periods moved shoreward at speed_range times its celerity;
+    - jet_window, max_hole: the overhang counts only the longest run of gap columns (holes of up to max_hole
+      columns) within [x_c - jet_window[0] H_b, x_c + jet_window[1] H_b] of the tracked crest x_c (H_b at
+      least 2 l0).
     """
     prominence = max(1.5 * spacing, 0.25 * wave_height if wave_height else 0.0)
+    span = min_age * period  # [s] a crest must have been followed for
+    t_start = t_min - 2.0 * span  # follow the crests from before t_min, so that one can break at t_min
+    x_min = toe - 0.5 * wavelength if span > 0.0 else toe  # follow the crests from before the beach
     onset = None
     tracked = None  # (time, x, celerity) of the breaking crest
     angle, t_prev = 0.0, None
+    previous = []  # [(x, history [(t, x)])] of the last frame's crests
+
+    def reach_at(x):
+        return arrival_time(
+            x,
+            depth=depth,
+            toe=toe,
+            slope=slope,
+            wave_height=wave_height or 0.0,
+            gravity=gravity,
+            wavemaker_x=wavemaker_x,
+        )
+
+    def is_wave(c, history, t):
+        """A crest on the beach, after the wave can be there, followed for min_age periods at a crest's speed."""
+        if c.x < toe or (arrival and t < reach_at(c.x)):
+            return False
+        if span > 0.0:
+            old = [h for h in history if h[0] <= t - span + 1e-9]
+            if not old:  # followed for less than min_age periods
+                return False
+            t0, x0 = old[-1]
+            speed = (c.x - x0) / (t - t0)
+            return speed_range[0] * c.celerity <= speed <= speed_range[1] * c.celerity
+        return True
+
+    t_last = None
     for t, pos, vel, kinds in frames:
-        if t < t_min:
+        if t < t_start:
             continue
         body = main_body(pos, kinds, spacing)
         crests = surface_crests(
-            pos, vel, body, spacing, depth, toe, slope, wavelength=wavelength, min_prominence=prominence, x_min=toe
-        )  # waves break on the beach
+            pos,
+            vel,
+            body,
+            spacing,
+            depth,
+            toe,
+            slope,
+            wavelength=wavelength,
+            min_prominence=prominence,
+            gravity=gravity,
+            x_min=x_min,
+            smooth=smooth,
+            crest_velocity=crest_velocity,
+        )
+        histories = []
+        for c in crests:
+            # link to the last frame's crest nearest to where this one was at its celerity, within its reach
+            history = []
+            if t_last is not None:
+                step = t - t_last
+                lo, hi = c.x - 1.5 * c.celerity * step - 2.0 * spacing, c.x + 2.0 * spacing
+                candidates = [p for p in previous if lo <= p[0] <= hi]
+                if candidates:
+                    best = min(candidates, key=lambda p: abs(p[0] - (c.x - c.celerity * step)))
+                    history = [h for h in best[1] if h[0] >= t - 2.0 * span - 1e-9]
+            histories.append(history + [(t, c.x)])
+        previous = [(c.x, h) for c, h in zip(crests, histories, strict=True)]
+        t_last = t
+        if t < t_min:
+            continue
         if onset is None:
-            breaking = [c for c in crests if c.u >= onset_ratio * c.celerity]
+            breaking = [
+                c
+                for c, h in zip(crests, histories, strict=True)
+                if c.u >= onset_ratio * c.celerity and is_wave(c, h, t)
+            ]
             if not breaking:
                 continue
             crest = breaking[0]
             onset = BreakingResult(True, t, crest.x, crest.depth, crest.eta - crest.trough)
+            onset.crest_speed = crest.u / crest.celerity
+            if arrival:
+                onset.arrival = float(reach_at(crest.x))
             tracked = (t, crest.x, crest.celerity)
         else:
             if t > onset.time + period:
@@ -239,7 +408,11 @@ def classify_breaking(
                 tracked = (t, crest.x, crest.celerity)
             else:  # the crest has collapsed into a bore: follow it at its last celerity
                 tracked = (t, predicted, c0)
-        length = overturning_length(pos, body, spacing, gap=gap, y_min=depth)
+        window = None
+        if jet_window is not None:
+            reach = max(onset.height, 2.0 * spacing)
+            window = (tracked[1] - jet_window[0] * reach, tracked[1] + jet_window[1] * reach)
+        length = overturning_length(pos, body, spacing, gap=gap, y_min=depth, window=window, max_hole=max_hole)
         onset.overhang = max(onset.overhang, length)
         omega = front_angular_velocity(
             pos, vel, body, crest_x=tracked[1], half_width=1.5 * max(onset.height, 2 * spacing), still_level=depth

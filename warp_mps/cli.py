@@ -269,6 +269,12 @@ def build_parser() -> argparse.ArgumentParser:
     sw.add_argument("--out", default="docs/breaking")
     sw.add_argument("--jobs", type=_positive_int, default=1, help="cases run side by side, each in its own process")
     sw.add_argument(
+        "--keep-frames",
+        default=None,
+        metavar="DIR",
+        help="write each case's frames here (one compressed npz per case) for tools/reclassify_sweep.py",
+    )
+    sw.add_argument(
         "--set",
         action="append",
         default=[],

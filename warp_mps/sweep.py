@@ -53,10 +53,12 @@ def run_case(
     frame_dt=0.02,
     param_changes=None,
     scene_changes=None,
+    keep_frames=None,
 ):
+    """One case: simulate, then classify (`case_row`). keep_frames: a folder where the frames go first, one
+    compressed npz per case (`save_frames`), so the detector can be re-run on them (tools/reclassify_sweep.py)."""
     import warp as wp
 
-    from .breaking import classify_breaking
     from .params import MPSParams
     from .run import simulate
     from .scenes import build_scene
@@ -83,19 +85,77 @@ def run_case(
         frames.append((s.time, snap["positions"], snap["velocities"], snap["kinds"]))
 
     wall = simulate(solver, end_time=end_time, frame_dt=frame_dt, on_frame=on_frame).wall_seconds
+    wp.synchronize()
+    meta = {
+        "slope": slope,
+        "period": period,
+        "wave_height": height,
+        "resolution": resolution,
+        "spacing": p.particle_spacing,
+        "depth": m.depth,
+        "toe": scene.info["toe"],
+        "wavelength": m.wavelength,
+        "ramp_time": m.ramp_time,
+        "gravity": p.gravity,
+        "particles": scene.particle_count,
+        "wall_seconds": wall,
+        "param_changes": param_changes or {},
+        "scene_changes": scene_changes or {},
+    }
+    if keep_frames is not None:
+        save_frames(Path(keep_frames) / case_name(slope, period), frames, meta)
+    return case_row(frames, meta)
+
+
+def case_name(slope: float, period: float) -> str:
+    return f"slope{slope:g}_T{period:g}.npz"
+
+
+def save_frames(path, frames, meta) -> None:
+    """One compressed npz: times [F], positions and velocities [F, n, 3] (float32), kinds [n] and the case's
+    meta (JSON), all that `case_row` needs. The particle set and kinds of this scene do not change in a run."""
+    kinds = frames[0][3]
+    if any(len(f[3]) != len(kinds) or not np.array_equal(f[3], kinds) for f in frames):
+        raise ValueError("the particle set changed during the run: frames cannot be stacked")
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(
+        path,
+        times=np.array([f[0] for f in frames], np.float64),
+        positions=np.stack([f[1] for f in frames]).astype(np.float32),
+        velocities=np.stack([f[2] for f in frames]).astype(np.float32),
+        kinds=np.asarray(kinds, np.int8),
+        meta=json.dumps(meta),
+    )
+
+
+def load_frames(path):
+    """(frames [(time, positions, velocities, kinds)], meta) from a `save_frames` file."""
+    with np.load(path) as z:
+        meta = json.loads(str(z["meta"]))
+        kinds = z["kinds"]
+        frames = [(float(t), x, v, kinds) for t, x, v in zip(z["times"], z["positions"], z["velocities"], strict=True)]
+    return frames, meta
+
+
+def case_row(frames, meta, **detector) -> dict:
+    """The sweep's CSV row of one case from its frames (keyword arguments go to classify_breaking)."""
+    from .breaking import classify_breaking
+
+    slope, period, height = meta["slope"], meta["period"], meta["wave_height"]
     result = classify_breaking(
         frames,
-        spacing=p.particle_spacing,
-        depth=m.depth,
-        toe=scene.info["toe"],
+        spacing=meta["spacing"],
+        depth=meta["depth"],
+        toe=meta["toe"],
         slope=slope,
         period=period,
-        wavelength=m.wavelength,
-        t_min=m.ramp_time,
+        wavelength=meta["wavelength"],
+        t_min=meta["ramp_time"],
         wave_height=height,
+        **detector,
     )
-    xi = surf_similarity(slope, height, period, m.depth, p.gravity)
-    wp.synchronize()
+    xi = surf_similarity(slope, height, period, meta["depth"], meta["gravity"])
     return {
         "slope": slope,
         "period": period,
@@ -108,11 +168,13 @@ def run_case(
         "break_x": result.x,
         "break_depth": result.depth,
         "breaker_height": result.height,
+        "arrival_time": result.arrival,
+        "crest_speed": result.crest_speed,
         "overhang": result.overhang,
         "rotation": result.rotation,
         "detected_rotation": result.kind_rotation,
-        "particles": scene.particle_count,
-        "wall_seconds": wall,
+        "particles": meta["particles"],
+        "wall_seconds": meta["wall_seconds"],
     }
 
 
@@ -216,6 +278,7 @@ def sweep(args) -> int:
         "ramp_periods": args.ramp_periods,
         "param_changes": param_changes,
         "scene_changes": scene_changes,
+        "keep_frames": getattr(args, "keep_frames", None),
     }
     jobs = [(s, t, kw) for s in args.slopes for t in args.periods]
     rows = []
