@@ -142,7 +142,9 @@ def test_onset_and_types_from_a_synthetic_crest():
     result = classify(frames)
     assert result.broke and result.time == pytest.approx(1.0)
     assert abs(result.x - crest_x[result.time]) <= 1.5 * L0  # a column of the crest (3 columns wide)
-    assert result.crest_speed == pytest.approx(0.9, abs=0.01)  # the median of the top layer, not its fastest
+    # the second fastest of the crest's top layer: its top row, 0.9 c + |Omega| l0 / 2 (rigid rotation)
+    c = celerity(crest_x[result.time], 2 * L0)
+    assert result.crest_speed == pytest.approx(0.9 + 4.0 * 0.5 * L0 / c, rel=0.01)
     assert result.kind == "spilling"
     assert result.rotation == pytest.approx(2.0, rel=1e-6)
     assert result.kind_rotation == "plunging"

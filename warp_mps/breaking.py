@@ -14,13 +14,42 @@ beach is thus never a crest (it was, when the crest was the body's highest point
 beach the swash is often higher than the steepening wave). After onset the breaking crest is tracked from
 frame to frame (the crest nearest to where it would be at its celerity), and the front is taken around it.
 
+Particle-scale splashes (issue 4 item 4). With a 4x smaller time step the surface layer is noisier (single
+particles thrown 1-3 l0 above still water at up to 0.7 m/s, and voids of 3-4 l0 under surface particles), and the
+first detector (`LEGACY`) read onsets and plunging jets from that noise, before the wave could have arrived. A
+crest now counts for onset only if it is a wave (defaults of classify_breaking; none is fitted to the diagram):
+- arrival gate: at x only from the earliest time a wave sent by the wavemaker (at x = 0, moving from t = 0) can
+  be there, `arrival_time(x)` = int dx / sqrt(g (d(x) + H)). sqrt(g (d + H)) bounds every speed a crest of this
+  train can have: the linear phase and group speeds (omega / k <= sqrt(g d) at every depth) and the celerity
+  of a solitary wave or bore of elevation up to the wavemaker's H; so the gate rejects only impossible onsets,
+  not late ones.
+- width: the surface profile is the running median of the column tops over 5 columns (`smooth` = 2), so a
+  feature narrower than 3 columns (a particle or two thrown up) is no crest. A wave crest is wider: even the
+  sharpest, the 120-degree crest of the limiting Stokes wave, drops only tan(30 deg) 2 l0 = 1.2 l0 at 2 columns
+  from its tip, and the crests here are 10-100 l0 long.
+- robust crest velocity: u is the second largest horizontal velocity of the top layer of the crest's front (the
+  particles within 1.5 l0 of their column's top, from one column behind the crest to the last column shoreward
+  still above half its elevation, the top of the face), not the fastest particle: two particles at least must
+  reach the kinematic limit. At onset the fluid at the top of the face overtakes the wave (in the example's
+  wave at h/l0 = 15, 2-4 particles at the lip of a steep front, 0.76 m/s against c = 0.77 m/s, while the
+  plateau behind it moves at half of c: so the median over the crest's top is not used, it never reaches c).
+- persistence: crests are linked from frame to frame (to the last frame's crest nearest to where this one was at
+  its celerity, no further back than 1.5 c dt + 2 l0); a crest counts once it has been followed for `min_age` =
+  1/8 period and moved shoreward over the last 1/8 period at 0.5-1.5 times its celerity (a wave crest runs at
+  about c; a noise bump stands or hops; the margins are wide against the column quantisation, 1 l0 in 0.1-0.2 l0
+  per frame of c dt).
+
 Type (overturning-jet criterion, in place of the paper's angular momentum of the front, whose threshold it
-does not give): after onset, a plunging breaker throws a jet ahead of its face, so some column of the main
-fluid body holds fluid above the still-water level over an empty gap of at least `gap` l0 (air under the
-jet), over at least `overhang` l0 of horizontal length, within one period; a spilling breaker's crest
-collapses down its face without ever enclosing such a gap. Thresholds: gap = 3 l0 and overhang = 3 l0
-(measured in still and non-breaking waves, the disordered surface layer opens gaps of up to 2 l0 in
-single columns).
+does not give): after onset, a plunging breaker throws a jet ahead of its face, so columns of the main fluid
+body hold fluid above the still-water level over an empty gap of at least `gap` l0 (air under the jet), over
+at least `overhang` l0 of horizontal length, within one period; a spilling breaker's crest collapses down its
+face without ever enclosing such a gap. Thresholds: gap = 3 l0 and overhang = 3 l0 (measured in still and
+non-breaking waves at the default time step, the disordered surface layer opens gaps of up to 2 l0 in single
+columns). The overhang is one jet: the longest run of such columns, a run allowing holes of one column (a jet
+one or two particles thick leaves some l0 columns without a particle), its length its count of gap columns,
+and only within [x_c - 2 H_b, x_c + 4 H_b] of the tracked crest x_c (the jet leaves the crest and plunges ahead
+of it, a few H_b away). Scattered single-column voids of the noisy surface, which the first detector summed over
+the whole tank, no longer add up.
 
 Second measure, the paper's: the angular momentum of the wave front. The front is the main body's fluid above
 the still-water level within 1.5 H_b of the crest; its angular velocity about its centre of mass is
@@ -135,21 +164,24 @@ def surface_crests(
     gravity=9.81,
     x_min=-np.inf,
     smooth=2,
-    crest_velocity="median",
+    crest_velocity="front",
 ):
     """The wave crests of the main body between x_min and where the still water is 2 l0 deep, seaward first.
 
     The surface profile (top of each l0 column) is first replaced by its running median over 2 smooth + 1
     columns (smooth = 0: the raw tops). A crest is a column whose (smoothed) top is the highest within +-2
     columns (the first of a flat top; both neighbours present), above the still-water level, and at least
-    `min_prominence` [m] above the lowest top within half a wavelength seaward. Its velocity u is the median
-    horizontal velocity of its top layer: the particles within 1.5 l0 of the crest column's centre (3 columns)
-    and less than 1.5 l0 below the smoothed top (crest_velocity="max": their largest, the first detector's).
+    `min_prominence` [m] above the lowest top within half a wavelength seaward. Its velocity u, by
+    crest_velocity: "front" (the default), the second largest horizontal velocity of the top layer of the crest's
+    front, from one column behind the crest to the last column shoreward above half its elevation, each particle
+    within 1.5 l0 of its column's raw top (-inf with fewer than 2 particles); "median" or "max" (the first
+    detector's), the median or the largest over the particles within 1.5 l0 of the crest column's centre (3
+    columns) and less than 1.5 l0 below the smoothed top.
     """
     x, y = positions[body, 0], positions[body, 1]
     u = velocities[body, 0]
-    cx, top = surface_profile(x, y, spacing)
-    top = running_median(top, smooth)
+    cx, raw = surface_profile(x, y, spacing)
+    top = running_median(raw, smooth)
     eta = top + 0.5 * spacing - depth
     n = len(cx)
     # seaward of where the still water is 2 l0 deep: shoreward of it a "crest" is the swash's leading edge, which
@@ -170,10 +202,25 @@ def surface_crests(
         if eta[k] - trough < min_prominence:
             continue
         d = depth - float(bed_height(np.array([cx[k]]), toe, slope)[0])
-        near = (np.abs(x - cx[k]) <= 1.5 * spacing) & (y > top[k] - 1.5 * spacing)
+        if crest_velocity == "front":
+            # the crest's front: from one column behind it to the last column shoreward still above half its
+            # elevation (the top of the face); its top layer, each particle within 1.5 l0 of its column's raw top
+            j = k
+            while j + 1 < n and eta[j + 1] >= 0.5 * eta[k] and cx[j + 1] - cx[j] < 1.5 * spacing:
+                j += 1
+            lo_x, hi_x = cx[k] - 1.5 * spacing, cx[j] + 0.5 * spacing
+            col = np.clip(np.searchsorted(cx, x - 0.5 * spacing + 1e-12 * spacing), 0, n - 1)
+            near = (x >= lo_x) & (x < hi_x) & (y > raw[col] - 1.5 * spacing)
+        else:
+            near = (np.abs(x - cx[k]) <= 1.5 * spacing) & (y > top[k] - 1.5 * spacing)
         if not near.any():
             continue
-        crest_u = float(np.median(u[near]) if crest_velocity == "median" else np.max(u[near]))
+        if crest_velocity == "median":
+            crest_u = float(np.median(u[near]))
+        elif crest_velocity == "front":  # the second fastest: two particles at least, not one thrown up
+            crest_u = float(np.sort(u[near])[-2]) if near.sum() >= 2 else -np.inf
+        else:
+            crest_u = float(np.max(u[near]))
         c = math.sqrt(gravity * max(d + eta[k], spacing))
         found.append(Crest(float(cx[k]), float(eta[k]), trough, crest_u, c, d))
     return found
@@ -292,7 +339,7 @@ def classify_breaking(
     wavemaker_x=0.0,
     gravity=9.81,
     smooth=2,
-    crest_velocity="median",
+    crest_velocity="front",
     min_age=0.125,
     speed_range=(0.5, 1.5),
     jet_window=(2.0, 4.0),
@@ -304,8 +351,8 @@ def classify_breaking(
     (the disordered surface layer makes bumps of about one l0). The rules against particle-scale splashes (the
     module docstring says why; `LEGACY` switches them all off):
     - arrival: a crest at x counts only from `arrival_time(x)` on (wavemaker at wavemaker_x, moving from t = 0);
-    - smooth, crest_velocity: the profile's running median over 2 smooth + 1 columns, the crest's u the median
-      of its top layer;
+    - smooth, crest_velocity: the profile's running median over 2 smooth + 1 columns, the crest's u the second
+      largest of its front's top layer;
     - min_age, speed_range: the crest has been followed from frame to frame for at least min_age periods, and
       over the last min_age periods moved shoreward at speed_range times its celerity;
     - jet_window, max_hole: the overhang counts only the longest run of gap columns (holes of up to max_hole
