@@ -3,12 +3,14 @@ re-simulating; writes the CSV and PNG as the sweep does, and optionally a pictur
 
     python tools/reclassify_sweep.py DIR --out docs/breaking --name breaking_modes_dt025 [--legacy] [--onsets]
 
---legacy runs the first detector (warp_mps.breaking.LEGACY); --onsets draws, per case with an onset, the frames one
-tenth of a period before, at and after the onset around the breaking point (fluid coloured by speed), with the
-earliest arrival time of the wave there, to check each onset by eye.
+--set KEY=VALUE passes a keyword argument to classify_breaking; --legacy runs the first detector
+(warp_mps.breaking.LEGACY); --onsets draws, per case with an onset, the frames one tenth of a period before, at
+and after the onset around the breaking point (fluid coloured by speed), with the earliest arrival time of the
+wave there, to check each onset by eye.
 """
 
 import argparse
+import ast
 import math
 from pathlib import Path
 
@@ -16,6 +18,19 @@ import numpy as np
 
 from warp_mps.breaking import LEGACY
 from warp_mps.sweep import _agreement, _plot, _write_csv, case_row, load_frames
+
+
+def phase_arrival(x_end, meta, samples=2000):
+    """[s] travel time from the wavemaker (x = 0) to x_end at the local linear phase speed omega / k(d(x)): when the
+    first crest sent at t = 0 would be there (the detector's gate, at sqrt(g (d + H)), is earlier)."""
+    from warp_mps.breaking import bed_height
+    from warp_mps.wavemaker import wavenumber
+
+    xs = np.linspace(0.0, x_end, samples)
+    d = meta["depth"] - bed_height(xs, meta["toe"], meta["slope"])
+    omega = 2 * math.pi / meta["period"]
+    slowness = np.array([wavenumber(meta["period"], max(dd, 1e-4), meta["gravity"]) / omega for dd in d])
+    return float(np.trapezoid(slowness, xs))
 
 
 def draw_onset(frames, meta, row, path):
@@ -60,8 +75,18 @@ def main():
     parser.add_argument("--name", default="breaking_modes")
     parser.add_argument("--legacy", action="store_true", help="the first detector (warp_mps.breaking.LEGACY)")
     parser.add_argument("--onsets", action="store_true", help="a PNG of each case's onset frames in --out")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="a keyword argument of classify_breaking (a Python literal), e.g. min_age=0 or jet_window=None",
+    )
     args = parser.parse_args()
     detector = dict(LEGACY) if args.legacy else {}
+    for item in args.set:
+        key, _, value = item.partition("=")
+        detector[key] = ast.literal_eval(value)
     rows, depths = [], set()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -76,6 +101,11 @@ def main():
             f"x = {row['break_x']:.3f} m, arrival {row['arrival_time']:.2f} s, H_b = "
             f"{row['breaker_height'] / meta['spacing']:.1f} l0, d_b = {row['break_depth'] / meta['spacing']:.1f} l0, "
             f"u/c = {row['crest_speed']:.2f}, overhang {row['overhang'] / meta['spacing']:.0f} l0"
+            + (
+                f", first crest there at the linear phase speed {phase_arrival(row['break_x'], meta):.2f} s"
+                if not math.isnan(row["onset_time"])
+                else ""
+            )
         )
         if args.onsets and not math.isnan(row["onset_time"]):
             draw_onset(frames, meta, row, out / f"{args.name}_onset_{path.stem}.png")

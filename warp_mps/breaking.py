@@ -29,7 +29,8 @@ crest now counts for onset only if it is a wave (defaults of classify_breaking; 
   from its tip, and the crests here are 10-100 l0 long.
 - robust crest velocity: u is the second largest horizontal velocity of the top layer of the crest's front (the
   particles within 1.5 l0 of their column's top, from one column behind the crest to the last column shoreward
-  still above half its elevation, the top of the face), not the fastest particle: two particles at least must
+  still above half its elevation, the top of the face, and neither above the crest nor further than 2 (eta -
+  trough) ahead, where the next crest begins), not the fastest particle: two particles at least must
   reach the kinematic limit. At onset the fluid at the top of the face overtakes the wave (in the example's
   wave at h/l0 = 15, 2-4 particles at the lip of a steep front, 0.76 m/s against c = 0.77 m/s, while the
   plateau behind it moves at half of c: so the median over the crest's top is not used, it never reaches c).
@@ -173,8 +174,9 @@ def surface_crests(
     columns (the first of a flat top; both neighbours present), above the still-water level, and at least
     `min_prominence` [m] above the lowest top within half a wavelength seaward. Its velocity u, by
     crest_velocity: "front" (the default), the second largest horizontal velocity of the top layer of the crest's
-    front, from one column behind the crest to the last column shoreward above half its elevation, each particle
-    within 1.5 l0 of its column's raw top (-inf with fewer than 2 particles); "median" or "max" (the first
+    front, from one column behind the crest to the last column shoreward above half its elevation and not above
+    it, at most 2 (eta - trough) ahead, each particle within 1.5 l0 of its column's raw top (-inf with fewer than
+    2 particles); "median" or "max" (the first
     detector's), the median or the largest over the particles within 1.5 l0 of the crest column's centre (3
     columns) and less than 1.5 l0 below the smoothed top.
     """
@@ -204,9 +206,17 @@ def surface_crests(
         d = depth - float(bed_height(np.array([cx[k]]), toe, slope)[0])
         if crest_velocity == "front":
             # the crest's front: from one column behind it to the last column shoreward still above half its
-            # elevation (the top of the face); its top layer, each particle within 1.5 l0 of its column's raw top
+            # elevation (the top of the face), not higher than the crest (that is the next crest's) and within
+            # 2 (eta - trough) of it (a face is about as wide as the wave is high); its top layer, each particle
+            # within 1.5 l0 of its column's raw top
+            reach = cx[k] + 2.0 * max(eta[k] - trough, 2.0 * spacing)
             j = k
-            while j + 1 < n and eta[j + 1] >= 0.5 * eta[k] and cx[j + 1] - cx[j] < 1.5 * spacing:
+            while (
+                j + 1 < n
+                and 0.5 * eta[k] <= eta[j + 1] <= eta[k]
+                and cx[j + 1] - cx[j] < 1.5 * spacing
+                and cx[j + 1] <= reach
+            ):
                 j += 1
             lo_x, hi_x = cx[k] - 1.5 * spacing, cx[j] + 0.5 * spacing
             col = np.clip(np.searchsorted(cx, x - 0.5 * spacing + 1e-12 * spacing), 0, n - 1)
