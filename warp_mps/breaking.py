@@ -38,7 +38,8 @@ crest now counts for onset only if it is a wave (defaults of classify_breaking; 
   its celerity, no further back than 1.5 c dt + 2 l0); a crest counts once it has been followed for `min_age` =
   1/8 period and moved shoreward over the last 1/8 period at 0.5-1.5 times its celerity (a wave crest runs at
   about c; a noise bump stands or hops; the margins are wide against the column quantisation, 1 l0 in 0.1-0.2 l0
-  per frame of c dt).
+  per frame of c dt). Known miss (docs/wave_breaking.md, session 6): on the 0.3 slope at T = 1.6 s a real
+  breaker's median-profile crest is not followed for 1/8 period, so no onset is found there.
 
 Type (overturning-jet criterion, in place of the paper's angular momentum of the front, whose threshold it
 does not give): after onset, a plunging breaker throws a jet ahead of its face, so columns of the main fluid
