@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .params import MPSParams, ParameterError
+from .params import MPSParams, ParameterError, cube_offsets
 
 __all__ = ["BubbleSpec", "Bubble", "VapourBubbles", "Voids", "find_voids", "rasterise_voids", "settled", "with_bubbles"]
 
@@ -139,7 +139,7 @@ def rasterise_voids(points: np.ndarray, dim: int, cell: float, cover: float, spa
         return lo, *_rasterise_on_device(x, dim, cell, far, cover, k, lo, shape, device)
     dist = np.full(shape, far, dtype=np.float64)
     base = np.floor(x / cell).astype(np.int64)
-    offsets = np.stack(np.meshgrid(*[np.arange(-k, k + 1)] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
+    offsets = cube_offsets(dim, k)
     for chunk in range(0, len(x), 4096):  # (chunk, stencil) at a time: bounded memory
         b = base[chunk : chunk + 4096]
         idx = b[:, None, :] + offsets[None, :, :]  # (m, s, d)
@@ -379,15 +379,15 @@ def _dilate(mask, radius_cells: float):
     from scipy import ndimage
 
     r = int(np.ceil(radius_cells))
-    grid = np.stack(np.meshgrid(*[np.arange(-r, r + 1)] * mask.ndim, indexing="ij"))
-    ball = (grid**2).sum(axis=0) <= radius_cells**2 + 1e-9
+    offsets = cube_offsets(mask.ndim, r)
+    ball = ((offsets**2).sum(axis=1) <= radius_cells**2 + 1e-9).reshape((2 * r + 1,) * mask.ndim)
     return ndimage.binary_dilation(mask, structure=ball)
 
 
 def _nearest_label(points, labels, owner, lo, cell, radius, dim) -> np.ndarray:
     """For each point, the bubble label (owner[label]) of the nearest labelled void cell within radius, else 0."""
     k = int(np.ceil(radius / cell))
-    offsets = np.stack(np.meshgrid(*[np.arange(-k, k + 1)] * dim, indexing="ij"), axis=-1).reshape(-1, dim)
+    offsets = cube_offsets(dim, k)
     base = np.floor(points / cell).astype(np.int64) - lo
     idx = base[:, None, :] + offsets[None, :, :]
     shape = np.array(labels.shape)

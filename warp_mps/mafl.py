@@ -21,7 +21,7 @@ import numpy as np
 import warp as wp
 
 from . import kernels as K
-from .params import MAFL_SCHEMES, MPSParams, ParameterError
+from .params import MAFL_SCHEMES, MPSParams, ParameterError, cube_offsets
 
 __all__ = ["RELOCATION_POLICIES", "MAFLConvection", "relocation_fraction", "check_relocation"]
 
@@ -34,9 +34,7 @@ outside the fluid (a plane free surface or wall gives about 1/2): it takes its n
 
 def full_support(dim: int, radius_ratio: float) -> float:
     """sum_j (1 - (r_j / R)^2)^3 over a perfect lattice around one of its points, the point included."""
-    m = int(np.ceil(radius_ratio))
-    axes = [np.arange(-m, m + 1)] * dim
-    offsets = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim)
+    offsets = cube_offsets(dim, int(np.ceil(radius_ratio)))
     q2 = (offsets**2).sum(axis=1) / radius_ratio**2
     return float(((1.0 - q2[q2 < 1.0]) ** 3).sum())
 

@@ -497,11 +497,16 @@ class LatticeConstants:
     details: dict = field(default_factory=dict, compare=False)
 
 
+def cube_offsets(dim: int, half_width: int) -> np.ndarray:
+    """The integer offsets of the (2 half_width + 1)^dim cube around a cell or lattice point, zero included,
+    (M, dim) int64, in C (ij) order."""
+    axes = [np.arange(-half_width, half_width + 1)] * dim
+    return np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim)
+
+
 def lattice_offsets(dim: int, radius_ratio: float, spacing: float = 1.0) -> np.ndarray:
     """Offsets v != 0 of the square/cubic lattice of `spacing` with |v| < radius_ratio spacing, (M, dim) [m]."""
-    m = int(math.ceil(radius_ratio)) + 1
-    axes = [np.arange(-m, m + 1)] * dim
-    v = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, dim).astype(np.float64)
+    v = cube_offsets(dim, int(math.ceil(radius_ratio)) + 1).astype(np.float64)
     r = np.linalg.norm(v, axis=1)
     return v[(r > 0) & (r < radius_ratio)] * spacing
 
