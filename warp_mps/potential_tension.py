@@ -136,11 +136,20 @@ def surface_stress_per_coefficient(
     stresses). For a fluid (pairs free to rearrange) gamma equals the surface energy; for particles held in a lattice
     it need not (Shuttleworth 1950): 0.720 of surface_energy_per_coefficient along an axis at the defaults,
     1.037 of it along the diagonal (the energy is nearly isotropic, the stress is not)."""
+    v, r, f = _lattice_pair_forces(dim, radius_ratio, spacing, zero)
+    return _cut_stress(v, r, f, _unit_normal(dim, normal), dim, spacing)
+
+
+def _lattice_pair_forces(dim: int, radius_ratio: float, spacing: float, zero: float | None):
+    """(offsets v, |v|, pair_force f(|v|) per unit C) of the perfect lattice within r_e = radius_ratio spacing."""
     v = lattice_offsets(dim, radius_ratio, spacing)
-    n = _unit_normal(dim, normal)
     r = np.linalg.norm(v, axis=1)
+    return v, r, pair_force(r, spacing if zero is None else zero, radius_ratio * spacing)
+
+
+def _cut_stress(v, r, f, n, dim: int, spacing: float) -> float:
+    """surface_stress_per_coefficient's sum for the unit normal n, over the lattice pairs (v, r, f)."""
     vn = v @ n
-    f = pair_force(r, spacing if zero is None else zero, radius_ratio * spacing)
     tangential = (r * r - vn * vn) / (dim - 1)
     return float(-(np.abs(vn) * f * (tangential - vn * vn) / r).sum() / (4.0 * spacing**dim))
 
@@ -156,13 +165,9 @@ def mean_surface_stress_per_coefficient(
     points (gamma(theta) has kinks where a lattice offset lies in the cut, so the rule is second order: 1e-8
     relative at 2048). 0.901 of the axis's surface energy at the defaults (r_e = 4 l0, r_0 = 2.2 l0)."""
     theta = (np.arange(samples) + 0.5) * (0.25 * math.pi / samples)
+    v, r, f = _lattice_pair_forces(2, radius_ratio, spacing, zero)  # once, not per orientation
     return float(
-        np.mean(
-            [
-                surface_stress_per_coefficient(2, radius_ratio, spacing, normal=(math.sin(t), math.cos(t)), zero=zero)
-                for t in theta
-            ]
-        )
+        np.mean([_cut_stress(v, r, f, _unit_normal(2, (math.sin(t), math.cos(t))), 2, spacing) for t in theta])
     )
 
 
@@ -187,7 +192,7 @@ def potential_coefficient(params) -> float:
     potential_radius l0, r_0 = potential_zero l0."""
     l0 = params.particle_spacing
     zero = params.potential_zero * l0
-    if getattr(params, "potential_calibration", "energy") == "stress":
+    if params.potential_calibration == "stress":
         if params.dim != 2:
             raise ValueError('potential_calibration = "stress" is computed for 2D lattices only')
         return params.surface_tension / mean_surface_stress_per_coefficient(params.potential_radius, l0, zero=zero)
