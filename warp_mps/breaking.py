@@ -191,6 +191,9 @@ def surface_crests(
     # runs at the kinematic limit by nature (measured at h/l0 = 30: the first ramp wave "broke" in 2 mm of water)
     shoreline = toe + (depth - 2.0 * spacing) / slope if slope > 0.0 else np.inf
     found = []
+    if crest_velocity == "front":  # each particle's column top (raw), for the top layer of a crest's front
+        col = np.clip(np.searchsorted(cx, x - 0.5 * spacing + 1e-12 * spacing), 0, n - 1)
+        column_top = raw[col]
     for k in range(n):
         if eta[k] <= 0.0 or not (x_min <= cx[k] < shoreline):
             continue
@@ -220,8 +223,7 @@ def surface_crests(
             ):
                 j += 1
             lo_x, hi_x = cx[k] - 1.5 * spacing, cx[j] + 0.5 * spacing
-            col = np.clip(np.searchsorted(cx, x - 0.5 * spacing + 1e-12 * spacing), 0, n - 1)
-            near = (x >= lo_x) & (x < hi_x) & (y > raw[col] - 1.5 * spacing)
+            near = (x >= lo_x) & (x < hi_x) & (y > column_top - 1.5 * spacing)
         else:
             near = (np.abs(x - cx[k]) <= 1.5 * spacing) & (y > top[k] - 1.5 * spacing)
         if not near.any():
