@@ -157,6 +157,7 @@ class _Stub:
         self.phase_change = None
         self.time = 0.0
         self.surface_pressure = wp.zeros(n, dtype=float, device="cpu")
+        self.device = wp.get_device("cpu")
         self.set(points)
 
     def set(self, points):

@@ -210,7 +210,7 @@ class VapourBubbles:
         kinds = s.kinds.numpy()
         active = kinds != INACTIVE
         x = s.positions_star.numpy()[:, : self.dim].astype(np.float64) + s.origin[: self.dim]
-        voids = find_voids(x[active], p, device=getattr(s, "device", None))  # host stand-ins in tests: numpy
+        voids = find_voids(x[active], p, device=s.device)
         lo, labels, candidates, atmosphere = voids.origin, voids.labels, voids.bubbles, voids.atmosphere
         self._add_evaporated_mass()
         new = self._carry(labels, lo, candidates, atmosphere)
