@@ -32,6 +32,8 @@ parser.add_argument("--unbalanced-start", action="store_true", help="balanced_st
 parser.add_argument("--contact-angle", type=float, default=45.0, help="[deg], in the liquid (the paper's: 45)")
 parser.add_argument("--vent-fragments", action="store_true", help="bubble_keep_fragment_vapour = False (B's rule)")
 parser.add_argument("--out", type=str, required=True, help="pickle of histories and frames")
+parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
+parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the run stops (0: none)")
 args = parser.parse_args()
 
 p = scene_params(
@@ -48,7 +50,7 @@ scene = build_scene(
     balanced_start=not args.unbalanced_start,
     contact_angle=args.contact_angle,
 )
-solver = MPSSolver(scene, p, device="cpu")
+solver = MPSSolver(scene, p, device=args.device)
 print(
     f"T_w = {args.wall} C, t_w = {scene.info['waiting_time']:.4f} s, layer 2 sqrt(alpha t_w) = "
     f"{1e3 * scene.info['boundary_layer']:.3f} mm, {scene.particle_count} particles, nu = {p.kinematic_viscosity:.3g}, "
@@ -57,7 +59,14 @@ print(
 start = time.perf_counter()
 failure = None
 try:
-    h = run_boiling(solver, end_time=args.end_time, frame_dt=args.frame_dt, land_on_frames=args.land_on_frames)
+    deadline = start + args.wall_limit
+    h = run_boiling(
+        solver,
+        end_time=args.end_time,
+        frame_dt=args.frame_dt,
+        land_on_frames=args.land_on_frames,
+        stop=(lambda: time.perf_counter() > deadline) if args.wall_limit > 0 else None,
+    )
 except SimulationDiverged as exc:
     h, failure = exc.history, str(exc)
     print("DIVERGED:", failure)
@@ -91,7 +100,7 @@ print(
     f"{a['conduction'][-1] / (T * width):.4g}, convection {a['convection'][-1] / (T * width):.4g}"
 )
 print(f"removed above the side walls: {int(a['removed'][-1]) if len(a['removed']) else 0} particles")
-print(f"{len(a['times'])} steps in {wall:.0f} s on the CPU ({1e3 * wall / max(len(a['times']), 1):.1f} ms/step)")
+print(f"{len(a['times'])} steps in {wall:.0f} s on {args.device} ({1e3 * wall / max(len(a['times']), 1):.1f} ms/step)")
 with open(args.out, "wb") as f:
     info = {k: v for k, v in scene.info.items() if isinstance(v, float | int | tuple)}
     pickle.dump(

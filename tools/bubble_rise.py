@@ -14,6 +14,7 @@ docs/boiling/bubble_rise.png and bubble_rise_frames.png.
 
 import argparse
 import os
+import pickle
 import time
 
 import matplotlib
@@ -40,6 +41,9 @@ parser.add_argument("--out", default="docs/boiling")
 parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] on the rise (0 = off)")
 parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
 parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field on the rise")
+parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
+parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the rise stops (0: none)")
+parser.add_argument("--pickle", default="", help="also save the run's histories and frames to this pickle")
 parser.add_argument("--settle-with-tension", action="store_true", help="settle the tank with the rise's parameters")
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
@@ -59,7 +63,12 @@ run = rise_run(
     outermost_surface_rows=args.outermost_rows,
     changes=parse_param_options(args.set),
     settle_with_surface_tension=args.settle_with_tension,
+    device=args.device,
+    stop=(lambda: time.time() - t0 > args.wall_limit) if args.wall_limit > 0 else None,
 )
+if args.pickle:
+    with open(args.pickle, "wb") as f:
+        pickle.dump(dict(args=vars(args), run=run), f)
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
 t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]
 print("   t [s]   y_c [mm]   U [m/s]   R_nose [mm]   0.5 sqrt(g R_nose)   V_b / V_0   bubbles")

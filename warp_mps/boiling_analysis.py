@@ -162,14 +162,21 @@ class BoilingHistory:
 
 
 def run_boiling(
-    solver, *, end_time: float, frame_dt: float | None = None, on_frame=None, land_on_frames: bool = False
+    solver,
+    *,
+    end_time: float,
+    frame_dt: float | None = None,
+    on_frame=None,
+    land_on_frames: bool = False,
+    stop=None,
 ) -> BoilingHistory:
     """Step a nucleate_boiling solver to end_time [s], measuring every step (module docstring); frames every
     frame_dt into history.frames (and on_frame(solver, k) if given). Whole steps at the solver's dt, or with
     land_on_frames the steps shortened evenly to land on each frame time (MPSSolver.advance_to's sequence). Fluid that
     rises above scene.info["removal_height"] is removed before each step (warp_mps.boiling.EscapeRemoval; the count is
     history.removed). A SimulationDiverged propagates after the history up to it is kept on the exception
-    (`exc.history`)."""
+    (`exc.history`). stop: a callable polled after each step; True ends the run there, keeping what was measured
+    (e.g. a wall-time budget, so that a run under a time limit still returns its history)."""
     from .boiling import EscapeRemoval
     from .solver import SimulationDiverged
 
@@ -260,6 +267,8 @@ def run_boiling(
             h.wall_profile.append(profile.copy())
             if frame_dt and solver.time >= next_frame - 1e-12:
                 frame()
+            if stop is not None and stop():
+                break
     except SimulationDiverged as exc:
         exc.history = h
         raise

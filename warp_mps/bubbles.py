@@ -504,6 +504,7 @@ def rise_run(
     outermost_surface_rows: bool = False,
     changes: dict | None = None,
     settle_with_surface_tension: bool = False,
+    stop=None,
 ) -> dict:
     """A 2D bubble of `radius` [m] centred `height` above the bed of a still tank (width x depth) [m], water at
     100 C (rho 958 kg/m^3, nu 2.94e-7 m^2/s), no surface tension; run to end_time [s] (issue 9, item 5). The step is
@@ -517,7 +518,8 @@ def rise_run(
     MPSParams) switch engineer A's surface tension on for the rise (docs/boiling.md); `changes`: further MPSParams
     fields for the rise (e.g. warp_mps.surface_tension.WATER_VISCOSITY_SETTINGS; issue 9, session 4).
     settle_with_surface_tension: the settling run too uses the rise's parameters (issue 9, session 5: the pair
-    potential puts the cohesive tension T into the whole tank's pressure, which then settles before the bubble)."""
+    potential puts the cohesive tension T into the whole tank's pressure, which then settles before the bubble).
+    stop: a callable polled after each step of the rise; True ends it there (a wall-time budget)."""
     from .scenes import build_scene
     from .solver import MPSSolver
 
@@ -551,6 +553,8 @@ def rise_run(
             frame_times.pop(0)
             snap = solver.snapshot()
             snaps.append((solver.time, snap["positions"], snap["kinds"]))
+        if stop is not None and stop():
+            break
     times, centroid = np.array(times), np.array(centroid)
     nose, volume, count = np.array(nose), np.array(volume), np.array(count)
     velocity = np.gradient(centroid[:, 1], times) if len(times) > 2 else np.zeros(len(times))
