@@ -1,0 +1,139 @@
+"""Departures of every bubble of tools/boiling_run.py's runs, read from their frames (issue 9, session 7;
+warp_mps.bubble_tracks, docs/boiling.md "Departures read from the frames (session 7)").
+
+    PYTHONPATH=$PWD python tools/boiling_tracks.py /tmp/s4b/boil1{06,08,10,12,14}.pkl --png /tmp/tracks.png
+
+Prints, per run, the voids and slivers of the frames, the per-step detector's departure (largest void only) and each
+departure event of the tracker: time, R_eq against Fritz's 0.5 fritz_departure_diameter(params, contact_angle), the
+rise, and the remnant left on the wall. The plot: R_eq of every track against time (one colour per track; stars:
+departures, open circles: the remnant at a departure; grey: the per-step largest void).
+"""
+
+import argparse
+import dataclasses
+import pickle
+import time
+
+import numpy as np
+
+from warp_mps.boiling import fritz_departure_diameter, planar_departure_radius, scene_params
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure
+from warp_mps.bubble_tracks import MAX_SPEED, track_bubbles
+from warp_mps.params import MPSParams
+
+parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+parser.add_argument("runs", nargs="+", help="pickles of tools/boiling_run.py")
+parser.add_argument("--png", default=None, help="plot of R_eq per track against time")
+parser.add_argument("--hold", type=float, default=DEPARTURE_HOLD, help="[s] shortest final stretch off the wall")
+parser.add_argument("--max-speed", type=float, default=MAX_SPEED, help="[m/s] nearest-centroid fallback's reach")
+parser.add_argument("--plot-min-frames", type=int, default=2, help="tracks shorter than this: dots, not lines")
+args = parser.parse_args()
+
+FIELDS = {f.name for f in dataclasses.fields(MPSParams)}
+
+
+def run_params(run_args: dict) -> MPSParams:
+    """The params of the run, rebuilt as tools/boiling_run.py builds them (its defaults where an older pickle lacks an
+    argument); an argument named as an MPSParams field is passed on too."""
+    extra = {k: v for k, v in run_args.items() if k in FIELDS and k != "contact_angle"}
+    return scene_params(
+        run_args.get("spacing", 1.0e-4),
+        viscosity_factor=run_args.get("viscosity_factor", 30.0),
+        release_time_ratio=run_args.get("release_time_ratio", 0.5),
+        bubble_keep_fragment_vapour=not run_args.get("vent_fragments", False),
+        contact_angle=run_args.get("contact_angle", 45.0),
+        **extra,
+    )
+
+
+def mm(x):
+    return 1e3 * x
+
+
+results = []
+for path in args.runs:
+    with open(path, "rb") as f:
+        run = pickle.load(f)
+    ra = run["args"]
+    p = run_params(ra)
+    l0 = p.particle_spacing
+    angle = ra.get("contact_angle", 45.0)
+    fritz = 0.5 * fritz_departure_diameter(p, angle)
+    planar = planar_departure_radius(p, angle)
+    frames = run["frames"]
+    start = time.perf_counter()
+    tr = track_bubbles(frames, p, hold=args.hold, max_speed=args.max_speed)
+    wall = time.perf_counter() - start
+    t = tr.times
+    counts = np.array([len(f.voids) for f in tr.frames])
+    slivers = np.concatenate([f.slivers for f in tr.frames]) / l0**p.dim
+    print(
+        f"== {path}: T_w = {ra['wall']:g} C, l0 = {mm(l0):.4g} mm, contact angle {angle:g} deg, "
+        f"{len(frames[0][1])} particles, {len(frames)} frames to {mm(t[-1]):.1f} ms"
+        + (f" (the run: {run['failure']})" if run.get("failure") else "")
+    )
+    print(
+        f"   voids per frame: median {np.median(counts):.0f}, max {counts.max()}; slivers dropped (enclosed holes "
+        f"< {p.bubble_minimum_area:g} l0^2): {len(slivers)} in {int(sum(len(f.slivers) > 0 for f in tr.frames))} "
+        f"frames" + (f", area {slivers.min():.2f}-{slivers.max():.2f} l0^2" if len(slivers) else "")
+    )
+    long = sum(len(tk.frames) >= 2 for tk in tr.tracks.values())
+    print(f"   tracks: {len(tr.tracks)} ({long} seen in 2 frames or more); {1e3 * wall / len(frames):.0f} ms per frame")
+    h = run["history"]
+    k = departure(h["times"], h["touching"], hold=DEPARTURE_HOLD)
+    if k is None:
+        print(f"   per-step detector (largest void): no departure by {mm(h['times'][-1]):.1f} ms")
+    else:
+        print(
+            f"   per-step detector (largest void): departure at {mm(h['times'][k]):.2f} ms, "
+            f"R_eq = {mm(h['radius'][k]):.3f} mm"
+        )
+    print(f"   Fritz R_d = {mm(fritz):.3f} mm, the 2D contact-line balance {mm(planar):.3f} mm ({angle:g} deg)")
+    if not tr.departures:
+        print("   frames: no departure")
+    for d in tr.departures:
+        r = d.remnant
+        rem = (
+            "none on the wall"
+            if r is None
+            else f"track {r.ident}, R_eq {mm(r.radius):.3f} mm{' (necked off it)' if r.necked else ''}, "
+            f"grows to {mm(r.max_radius):.3f} mm, seen to {mm(r.until):.1f} ms ({r.end})"
+            + (", departs itself later" if r.departs else "")
+        )
+        print(
+            f"   departure: track {d.ident} at t = {mm(d.time):.2f} ms, R_eq = {mm(d.radius):.3f} mm (Fritz "
+            f"{d.radius / fritz - 1:+.1%}, 2D balance {d.radius / planar - 1:+.1%}), centroid y {mm(d.height):.2f} mm, "
+            f"rise {d.rise_speed:.3f} m/s ({mm(d.rise):+.2f} mm to {mm(d.until):.1f} ms, {d.end}); remnant: {rem}"
+        )
+    results.append((path, ra, tr, h, fritz, planar, angle))
+
+if args.png:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(results), 1, figsize=(9, 2.6 * len(results)), sharex=True, squeeze=False)
+    colours = plt.get_cmap("tab10")
+    for ax, (path, ra, tr, h, fritz, planar, angle) in zip(axes[:, 0], results, strict=True):
+        ax.plot(mm(h["times"]), mm(h["radius"]), color="0.75", lw=2.5, zorder=0, label="largest void, per step")
+        for n, tk in enumerate(sorted(tr.tracks.values(), key=lambda tk: tk.times[0])):
+            c = colours(n % 10)
+            if len(tk.frames) >= args.plot_min_frames:
+                ax.plot(mm(np.array(tk.times)), mm(np.array(tk.radius)), "o-", ms=2.5, lw=1.2, color=c)
+            else:
+                ax.plot(mm(np.array(tk.times)), mm(np.array(tk.radius)), ".", ms=3, color=c)
+        for d in tr.departures:
+            ax.plot(mm(d.time), mm(d.radius), "*", ms=13, color="k", mfc="gold", zorder=5)
+            if d.remnant is not None:
+                ax.plot(mm(d.time), mm(d.remnant.radius), "o", ms=8, mfc="none", mec="k", zorder=5)
+        ax.axhline(mm(fritz), color="k", ls="--", lw=0.8, label=f"Fritz R_d ({angle:g} deg)")
+        ax.axhline(mm(planar), color="k", ls=":", lw=0.8, label="2D contact-line balance")
+        name = path.rsplit("/", 1)[-1]
+        ax.set_title(f"{name}: T_w = {ra['wall']:g} C, {angle:g} deg, {len(tr.departures)} departure(s)", fontsize=9)
+        ax.set_ylabel("R_eq [mm]")
+        ax.legend(fontsize=7, loc="upper left")
+    axes[-1, 0].set_xlabel("t [ms]  (one colour per track; star: departure; open circle: remnant on the wall)")
+    fig.tight_layout()
+    fig.savefig(args.png, dpi=110)
+    print(f"wrote {args.png}")
