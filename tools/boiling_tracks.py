@@ -72,13 +72,18 @@ for path in args.runs:
         f"{len(frames[0][1])} particles, {len(frames)} frames to {mm(t[-1]):.1f} ms"
         + (f" (the run: {run['failure']})" if run.get("failure") else "")
     )
+    per = np.array([len(f.slivers) for f in tr.frames])
     print(
         f"   voids per frame: median {np.median(counts):.0f}, max {counts.max()}; slivers dropped (enclosed holes "
-        f"< {p.bubble_minimum_area:g} l0^2): {len(slivers)} in {int(sum(len(f.slivers) > 0 for f in tr.frames))} "
-        f"frames" + (f", area {slivers.min():.2f}-{slivers.max():.2f} l0^2" if len(slivers) else "")
+        f"< {p.bubble_minimum_area:g} l0^2): {len(slivers)} in {len(frames)} frames (mean {per.mean():.1f}, max "
+        f"{per.max()} per frame)" + (f", area {slivers.min():.2f}-{slivers.max():.2f} l0^2" if len(slivers) else "")
     )
-    long = sum(len(tk.frames) >= 2 for tk in tr.tracks.values())
-    print(f"   tracks: {len(tr.tracks)} ({long} seen in 2 frames or more); {1e3 * wall / len(frames):.0f} ms per frame")
+    once = [tk for tk in tr.tracks.values() if len(tk.frames) == 1]
+    line = f"   tracks: {len(tr.tracks)}, {len(once)} of them seen in one frame only"
+    if once:
+        area = np.array([tk.radius[0] for tk in once]) ** 2 * np.pi / l0**p.dim
+        line += f" ({area.min():.1f}-{area.max():.1f} l0^2, {sum(tk.touching[0] for tk in once)} on the wall)"
+    print(f"{line}; {1e3 * wall / len(frames):.0f} ms per frame")
     h = run["history"]
     k = departure(h["times"], h["touching"], hold=DEPARTURE_HOLD)
     if k is None:
@@ -113,7 +118,7 @@ if args.png:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(len(results), 1, figsize=(9, 2.6 * len(results)), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(len(results), 1, figsize=(9, 1.2 + 2.2 * len(results)), sharex=True, squeeze=False)
     colours = plt.get_cmap("tab10")
     for ax, (path, ra, tr, h, fritz, planar, angle) in zip(axes[:, 0], results, strict=True):
         ax.plot(mm(h["times"]), mm(h["radius"]), color="0.75", lw=2.5, zorder=0, label="largest void, per step")
@@ -129,6 +134,8 @@ if args.png:
                 ax.plot(mm(d.time), mm(d.remnant.radius), "o", ms=8, mfc="none", mec="k", zorder=5)
         ax.axhline(mm(fritz), color="k", ls="--", lw=0.8, label=f"Fritz R_d ({angle:g} deg)")
         ax.axhline(mm(planar), color="k", ls=":", lw=0.8, label="2D contact-line balance")
+        top = max([fritz, planar] + [max(tk.radius) for tk in tr.tracks.values()])
+        ax.set_ylim(0.0, mm(1.1 * top))
         name = path.rsplit("/", 1)[-1]
         ax.set_title(f"{name}: T_w = {ra['wall']:g} C, {angle:g} deg, {len(tr.departures)} departure(s)", fontsize=9)
         ax.set_ylabel("R_eq [mm]")
