@@ -181,3 +181,22 @@ def test_a_jump_beyond_the_overlap_is_linked_by_the_nearest_centroid():
     assert len(track_bubbles(frames, p).tracks) == 1
     tr = track_bubbles(frames, p, max_speed=0.0)
     assert len(tr.tracks) == 2 and tr.tracks[0].end == "filled"
+
+
+def test_a_piece_that_merges_back_into_the_void_on_the_wall_has_not_departed():
+    # a small upper piece (R 2.2 l0) necks off a large void on the wall (R 4.2 l0, centre 2 l0: sites up to y = 5.5 l0)
+    # at frame 2, stays off for frames 2-3 (>= the 2 ms hold), and merges back at frame 4: the merged void continues
+    # the large one's track (its overlap is the larger), the piece's track ends "merged" into a void on the wall, so
+    # no departure. The control: the same frames without the merge, a departure at frame 2.
+    p = _params()
+    low = (XC, 2.0, 4.2)
+    together, apart = [low, (XC, 6.5, 2.2)], [low, (XC, 9.0, 2.2)]
+    merged = [together, together, apart, apart, together, together]
+    tr = track_bubbles([_frame(k * DT, h)[0] for k, h in enumerate(merged)], p)
+    assert [len(f.voids) for f in tr.frames] == [1, 1, 2, 2, 1, 1]
+    assert not tr.departures
+    piece = next(t for t in tr.tracks.values() if t.parent is not None)
+    assert piece.end == "merged" and piece.merged_touching and not any(piece.touching)
+    control = track_bubbles([_frame(k * DT, h)[0] for k, h in enumerate(merged[:4] + [apart, apart])], p)
+    (d,) = control.departures
+    assert d.time == pytest.approx(2 * DT) and d.remnant is not None and d.remnant.necked

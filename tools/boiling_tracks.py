@@ -32,12 +32,27 @@ args = parser.parse_args()
 FIELDS = {f.name for f in dataclasses.fields(MPSParams)}
 
 
-def run_params(run_args: dict) -> MPSParams:
+def lattice_spacing(frame) -> float:
+    """l0 [m] of a frame on the initial lattice: the median distance of each particle to its nearest neighbour."""
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(frame[1], dtype=np.float64)[:, :2]
+    return float(np.median(cKDTree(x).query(x, k=2)[0][:, 1]))
+
+
+def run_params(run: dict) -> MPSParams:
     """The params of the run, rebuilt as tools/boiling_run.py builds them (its defaults where an older pickle lacks an
-    argument); an argument named as an MPSParams field is passed on too."""
+    argument); an argument named as an MPSParams field is passed on too. l0: args spacing, else the pool depth over
+    args resolution (the example's), else the first frame's lattice."""
+    run_args = run.get("args", {})
+    spacing = run_args.get("spacing")
+    if spacing is None and run_args.get("resolution"):
+        spacing = run.get("info", {}).get("water_depth", 0.006) / run_args["resolution"]
+    if spacing is None:
+        spacing = lattice_spacing(run["frames"][0])
     extra = {k: v for k, v in run_args.items() if k in FIELDS and k != "contact_angle"}
     return scene_params(
-        run_args.get("spacing", 1.0e-4),
+        spacing,
         viscosity_factor=run_args.get("viscosity_factor", 30.0),
         release_time_ratio=run_args.get("release_time_ratio", 0.5),
         bubble_keep_fragment_vapour=not run_args.get("vent_fragments", False),
@@ -54,13 +69,18 @@ results = []
 for path in args.runs:
     with open(path, "rb") as f:
         run = pickle.load(f)
-    ra = run["args"]
-    p = run_params(ra)
+    ra = run.get("args", {})
+    frames = run.get("frames") or []
+    if len(frames) < 1:
+        print(f"== {path}: no frames, skipped")
+        continue
+    p = run_params(run)
     l0 = p.particle_spacing
+    if frames[0][0] == 0.0 and abs(lattice_spacing(frames[0]) / l0 - 1.0) > 0.01:
+        print(f"   WARNING: the first frame's lattice is {mm(lattice_spacing(frames[0])):.4g} mm, not l0")
     angle = ra.get("contact_angle", 45.0)
     fritz = 0.5 * fritz_departure_diameter(p, angle)
     planar = planar_departure_radius(p, angle)
-    frames = run["frames"]
     start = time.perf_counter()
     tr = track_bubbles(frames, p, hold=args.hold, max_speed=args.max_speed)
     wall = time.perf_counter() - start
@@ -68,7 +88,7 @@ for path in args.runs:
     counts = np.array([len(f.voids) for f in tr.frames])
     slivers = np.concatenate([f.slivers for f in tr.frames]) / l0**p.dim
     print(
-        f"== {path}: T_w = {ra['wall']:g} C, l0 = {mm(l0):.4g} mm, contact angle {angle:g} deg, "
+        f"== {path}: T_w = {ra.get('wall', float('nan')):g} C, l0 = {mm(l0):.4g} mm, contact angle {angle:g} deg, "
         f"{len(frames[0][1])} particles, {len(frames)} frames to {mm(t[-1]):.1f} ms"
         + (f" (the run: {run['failure']})" if run.get("failure") else "")
     )
@@ -84,9 +104,11 @@ for path in args.runs:
         area = np.array([tk.radius[0] for tk in once]) ** 2 * np.pi / l0**p.dim
         line += f" ({area.min():.1f}-{area.max():.1f} l0^2, {sum(tk.touching[0] for tk in once)} on the wall)"
     print(f"{line}; {1e3 * wall / len(frames):.0f} ms per frame")
-    h = run["history"]
-    k = departure(h["times"], h["touching"], hold=DEPARTURE_HOLD)
-    if k is None:
+    h = run.get("history") or {}
+    k = departure(h["times"], h["touching"], hold=DEPARTURE_HOLD) if "touching" in h else None
+    if "touching" not in h:
+        print("   per-step detector: no per-step history in the pickle")
+    elif k is None:
         print(f"   per-step detector (largest void): no departure by {mm(h['times'][-1]):.1f} ms")
     else:
         print(
@@ -121,7 +143,8 @@ if args.png:
     fig, axes = plt.subplots(len(results), 1, figsize=(9, 1.2 + 2.2 * len(results)), sharex=True, squeeze=False)
     colours = plt.get_cmap("tab10")
     for ax, (path, ra, tr, h, fritz, planar, angle) in zip(axes[:, 0], results, strict=True):
-        ax.plot(mm(h["times"]), mm(h["radius"]), color="0.75", lw=2.5, zorder=0, label="largest void, per step")
+        if "radius" in h:
+            ax.plot(mm(h["times"]), mm(h["radius"]), color="0.75", lw=2.5, zorder=0, label="largest void, per step")
         for n, tk in enumerate(sorted(tr.tracks.values(), key=lambda tk: tk.times[0])):
             c = colours(n % 10)
             if len(tk.frames) >= args.plot_min_frames:
@@ -137,7 +160,8 @@ if args.png:
         top = max([fritz, planar] + [max(tk.radius) for tk in tr.tracks.values()])
         ax.set_ylim(0.0, mm(1.1 * top))
         name = path.rsplit("/", 1)[-1]
-        ax.set_title(f"{name}: T_w = {ra['wall']:g} C, {angle:g} deg, {len(tr.departures)} departure(s)", fontsize=9)
+        wall_c = ra.get("wall", float("nan"))
+        ax.set_title(f"{name}: T_w = {wall_c:g} C, {angle:g} deg, {len(tr.departures)} departure(s)", fontsize=9)
         ax.set_ylabel("R_eq [mm]")
         ax.legend(fontsize=7, loc="upper left")
     axes[-1, 0].set_xlabel("t [ms]  (one colour per track; star: departure; open circle: remnant on the wall)")
