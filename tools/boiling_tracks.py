@@ -61,6 +61,20 @@ def run_params(run: dict) -> MPSParams:
     )
 
 
+def off_stretches(h) -> str:
+    """The per-step largest void's stretches off the wall (after touching it) of at least the hold, as text."""
+    times, touching = np.asarray(h["times"]), np.asarray(h["touching"], dtype=bool)
+    out, start = [], None
+    for i in range(1, len(times)):
+        if touching[i - 1] and not touching[i]:
+            start = i
+        elif start is not None and touching[i]:
+            if times[i] - times[start] >= args.hold:
+                out.append(f"{mm(times[start]):.2f}-{mm(times[i]):.2f} ms (R_eq {mm(h['radius'][start]):.3f} mm)")
+            start = None
+    return f"; off the wall, then touching again: {', '.join(out)}" if out else ""
+
+
 def mm(x):
     return 1e3 * x
 
@@ -109,7 +123,7 @@ for path in args.runs:
     if "touching" not in h:
         print("   per-step detector: no per-step history in the pickle")
     elif k is None:
-        print(f"   per-step detector (largest void): no departure by {mm(h['times'][-1]):.1f} ms")
+        print(f"   per-step detector (largest void): no departure by {mm(h['times'][-1]):.1f} ms" + off_stretches(h))
     else:
         print(
             f"   per-step detector (largest void): departure at {mm(h['times'][k]):.2f} ms, "
@@ -130,7 +144,8 @@ for path in args.runs:
         print(
             f"   departure: track {d.ident} at t = {mm(d.time):.2f} ms, R_eq = {mm(d.radius):.3f} mm (Fritz "
             f"{d.radius / fritz - 1:+.1%}, 2D balance {d.radius / planar - 1:+.1%}), centroid y {mm(d.height):.2f} mm, "
-            f"rise {d.rise_speed:.3f} m/s ({mm(d.rise):+.2f} mm to {mm(d.until):.1f} ms, {d.end}); remnant: {rem}"
+            f"rise {d.rise_speed:.3f} m/s ({mm(d.rise):+.2f} mm to {mm(d.until):.1f} ms, "
+            f"R_eq {mm(d.final_radius):.3f} mm there, {d.end}); remnant: {rem}"
         )
     results.append((path, ra, tr, h, fritz, planar, angle))
 

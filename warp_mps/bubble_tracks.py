@@ -193,6 +193,8 @@ class Departure:
     """Centroid y at its track's last frame minus at the departure."""
     until: float
     """Last time its track is seen."""
+    final_radius: float
+    """R_eq there."""
     end: str
     remnant: Remnant | None
 
@@ -349,6 +351,7 @@ def _departure(t: Track, tracks, hold: float) -> Departure | None:
         rise_speed=speed,
         rise=float(y[-1] - y[0]),
         until=t.times[-1],
+        final_radius=t.radius[-1],
         end=t.end,
         remnant=None,
     )
