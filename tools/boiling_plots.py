@@ -14,8 +14,8 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from warp_mps.boiling import planar_departure_radius, scene_params  # noqa: E402
-from warp_mps.boiling_analysis import DEPARTURE_HOLD, base_width, departure  # noqa: E402
+from warp_mps.boiling import planar_departure_radius  # noqa: E402
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, base_width, departure, run_params  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("runs", nargs="+")
@@ -28,7 +28,6 @@ os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not afte
 runs = [pickle.load(open(path, "rb")) for path in args.runs]
 runs.sort(key=lambda r: r["args"]["wall"])
 
-params = scene_params()
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
 for r in runs:
     a = r["history"]
@@ -36,6 +35,7 @@ for r in runs:
     k = departure(a["times"], a["touching"], hold=DEPARTURE_HOLD)
     if k is not None:
         ax.plot(1e3 * a["times"][k], 1e3 * a["radius"][k], "ko")
+    params = run_params(r)  # each run's own l0 (the foot is measured in it)
     base = [(t, base_width(x, kinds, params)) for t, x, kinds, _ in r["frames"]]
     bx.plot([1e3 * t for t, _ in base], [1e3 * b for _, b in base], "o-", ms=2, lw=1, color=line.get_color())
 ax.axhline(1e3 * runs[0]["fritz_radius"], color="k", ls="--", lw=0.8, label="Fritz departure radius (45 deg, 3D)")

@@ -10,16 +10,14 @@ departures, open circles: the remnant at a departure; grey: the per-step largest
 """
 
 import argparse
-import dataclasses
 import pickle
 import time
 
 import numpy as np
 
-from warp_mps.boiling import fritz_departure_diameter, planar_departure_radius, scene_params
-from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure
+from warp_mps.boiling import fritz_departure_diameter, planar_departure_radius
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, lattice_spacing, run_params
 from warp_mps.bubble_tracks import MAX_SPEED, track_bubbles
-from warp_mps.params import MPSParams
 
 parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
 parser.add_argument("runs", nargs="+", help="pickles of tools/boiling_run.py")
@@ -28,37 +26,6 @@ parser.add_argument("--hold", type=float, default=DEPARTURE_HOLD, help="[s] shor
 parser.add_argument("--max-speed", type=float, default=MAX_SPEED, help="[m/s] nearest-centroid fallback's reach")
 parser.add_argument("--plot-min-frames", type=int, default=2, help="tracks shorter than this: dots, not lines")
 args = parser.parse_args()
-
-FIELDS = {f.name for f in dataclasses.fields(MPSParams)}
-
-
-def lattice_spacing(frame) -> float:
-    """l0 [m] of a frame on the initial lattice: the median distance of each particle to its nearest neighbour."""
-    from scipy.spatial import cKDTree
-
-    x = np.asarray(frame[1], dtype=np.float64)[:, :2]
-    return float(np.median(cKDTree(x).query(x, k=2)[0][:, 1]))
-
-
-def run_params(run: dict) -> MPSParams:
-    """The params of the run, rebuilt as tools/boiling_run.py builds them (its defaults where an older pickle lacks an
-    argument); an argument named as an MPSParams field is passed on too. l0: args spacing, else the pool depth over
-    args resolution (the example's), else the first frame's lattice."""
-    run_args = run.get("args", {})
-    spacing = run_args.get("spacing")
-    if spacing is None and run_args.get("resolution"):
-        spacing = run.get("info", {}).get("water_depth", 0.006) / run_args["resolution"]
-    if spacing is None:
-        spacing = lattice_spacing(run["frames"][0])
-    extra = {k: v for k, v in run_args.items() if k in FIELDS and k != "contact_angle"}
-    return scene_params(
-        spacing,
-        viscosity_factor=run_args.get("viscosity_factor", 30.0),
-        release_time_ratio=run_args.get("release_time_ratio", 0.5),
-        bubble_keep_fragment_vapour=not run_args.get("vent_fragments", False),
-        contact_angle=run_args.get("contact_angle", 45.0),
-        **extra,
-    )
 
 
 def off_stretches(h) -> str:

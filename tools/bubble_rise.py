@@ -110,8 +110,8 @@ a2.set_ylabel("centroid height [mm]")
 fig.tight_layout()
 fig.savefig(f"{args.out}/bubble_rise.png", dpi=120)
 frames = run["frames"]
-fig, axes = plt.subplots(1, len(frames), figsize=(2.2 * len(frames), 3.6))
-for ax, (tf, x, kinds) in zip(axes, frames, strict=True):
+fig, axes = plt.subplots(1, len(frames), figsize=(2.2 * len(frames), 3.6), squeeze=False)
+for ax, (tf, x, kinds) in zip(axes[0], frames, strict=True):
     f = kinds == 0
     ax.scatter(x[f, 0] * 1e3, x[f, 1] * 1e3, s=0.3, c="tab:blue")
     ax.scatter(x[~f, 0] * 1e3, x[~f, 1] * 1e3, s=0.3, c="0.5")

@@ -29,6 +29,7 @@ correlation, and the heat transfer split into latent heat, conduction and convec
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -401,3 +402,36 @@ def base_width(positions, kinds, params: MPSParams) -> float:
     cell = params.bubble_cell_ratio * params.particle_spacing
     low = cells[(cells[:, 1] * cell) < 0.5 * params.particle_spacing]
     return float((low[:, 0].max() - low[:, 0].min() + 1) * cell) if len(low) else 0.0
+
+
+# -- the pickles of tools/boiling_run.py ----------------------------------------------------------------------
+def lattice_spacing(frame) -> float:
+    """l0 [m] of a frame on the initial lattice: the median distance of each particle to its nearest neighbour."""
+    from scipy.spatial import cKDTree
+
+    x = np.asarray(frame[1], dtype=np.float64)[:, :2]
+    return float(np.median(cKDTree(x).query(x, k=2)[0][:, 1]))
+
+
+def run_params(run: dict) -> MPSParams:
+    """The params of the run, rebuilt as tools/boiling_run.py builds them (its defaults where an older pickle lacks an
+    argument); an argument named as an MPSParams field is passed on too. l0: args spacing, else the pool depth over
+    args resolution (the example's), else the first frame's lattice."""
+    run_args = run.get("args", {})
+    spacing = run_args.get("spacing")
+    if spacing is None and run_args.get("resolution"):
+        spacing = run.get("info", {}).get("water_depth", 0.006) / run_args["resolution"]
+    if spacing is None:
+        spacing = lattice_spacing(run["frames"][0])
+    fields = {f.name for f in dataclasses.fields(MPSParams)}
+    extra = {k: v for k, v in run_args.items() if k in fields and k != "contact_angle"}
+    from .boiling import scene_params
+
+    return scene_params(
+        spacing,
+        viscosity_factor=run_args.get("viscosity_factor", 30.0),
+        release_time_ratio=run_args.get("release_time_ratio", 0.5),
+        bubble_keep_fragment_vapour=not run_args.get("vent_fragments", False),
+        contact_angle=run_args.get("contact_angle", 45.0),
+        **extra,
+    )
