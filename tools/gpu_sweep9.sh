@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One device call (issue 9, items 5 and 6; wheels already in /tmp/site): runs side by side, one process each,
-#   the nucleate boiling scene at each wall temperature of WALLS (tools/boiling_run.py, l0 = SPACING, to END s),
+#   the nucleate boiling scene at each wall temperature of WALLS (tools/boiling_run.py, l0 = SPACING, to END s,
+#   further arguments in BOIL_ARGS, e.g. "--contact-angle 20"),
 #   and each bubble rise of RISES (tools/bubble_rise.py; entries "name:args", args with ',' for ' ').
 # Every run stops itself at WALL_LIMIT s of wall time, keeping what it measured; results come back as
 # $OUT/boil<T>.pkl.gz (one per wall temperature), $OUT/rise.tar.gz (pickles and plots of the rises), $OUT/logs.txt.
@@ -11,7 +12,7 @@ mkdir -p /tmp/runs
 pids=()
 for T in ${WALLS:-108 110 112}; do
   python3 "$R/tools/boiling_run.py" --device cuda:0 --wall "$T" --spacing "${SPACING:-5e-5}" --end-time "${END:-0.08}" \
-    --frame-dt "${FRAME_DT:-2.5e-3}" --wall-limit "${WALL_LIMIT:-420}" --out "/tmp/runs/boil$T.pkl" \
+    --frame-dt "${FRAME_DT:-2.5e-3}" --wall-limit "${WALL_LIMIT:-420}" ${BOIL_ARGS:-} --out "/tmp/runs/boil$T.pkl" \
     > "/tmp/runs/boil$T.txt" 2>&1 &
   pids+=($!)
 done
