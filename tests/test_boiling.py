@@ -318,6 +318,19 @@ def test_cycle_mean_flux_of_a_synthetic_record():
         {**record, "touching": np.ones(500, bool)}, p, waiting_time=t_w, superheat_bulk=d_t, site_radius=r_s
     )
     assert not still.departed and still.growth_time == times[-1]
+    # a departure found elsewhere (the frames' tracks: a bubble that left a larger remnant on the wall) ends the
+    # growth there, though the largest void never leaves
+    j = 123
+    seen = boiling_cycle(
+        {**record, "touching": np.ones(500, bool)},
+        p,
+        waiting_time=t_w,
+        superheat_bulk=d_t,
+        site_radius=r_s,
+        departure_index=j,
+    )
+    assert seen.departed and seen.growth_time == times[j]
+    assert abs(seen.energy - (e_quad * math.pi * r_s**2 + qdot * times[j])) <= 1e-8 * seen.energy
 
 
 def test_boiling_correlations():

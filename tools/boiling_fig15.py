@@ -28,7 +28,9 @@ from warp_mps.boiling_analysis import (  # noqa: E402
     departure,
     lemmert_chawla_site_density,
     rohsenow_heat_flux,
+    run_params,
 )
+from warp_mps.bubble_tracks import track_bubbles  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("runs", nargs="+")
@@ -37,6 +39,11 @@ parser.add_argument("--bulk", type=float, default=96.0, help="T_b [C] of the run
 parser.add_argument("--site-radius", type=float, default=3.0e-3, help="R_s [m]")
 parser.add_argument(
     "--growth-end", type=float, default=0.08, help="t_d [s] of a run whose bubble did not depart (the same for all)"
+)
+parser.add_argument(
+    "--frames-departure",
+    action="store_true",
+    help="the departure from every bubble tracked over the frames (warp_mps.bubble_tracks), not the largest void's",
 )
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
@@ -48,6 +55,10 @@ for r in runs:
     wall = r["args"]["wall"]
     h = r["history"]
     gone = departure(h["times"], h["touching"], hold=DEPARTURE_HOLD)
+    tracked = None
+    if args.frames_departure:
+        events = track_bubbles(r["frames"], run_params(r)).departures
+        gone = tracked = int(np.searchsorted(h["times"], events[0].time - 1e-12)) if events else None
     end = None if gone is not None else int(np.searchsorted(h["times"], args.growth_end - 1e-9))
     c = boiling_cycle(
         h,
@@ -56,6 +67,7 @@ for r in runs:
         superheat_bulk=wall - args.bulk,
         site_radius=args.site_radius,
         end=end,
+        departure_index=tracked,
     )
     n_a = float(lemmert_chawla_site_density(wall - 100.0))
     area = np.pi * args.site_radius**2

@@ -349,13 +349,19 @@ def boiling_cycle(
     superheat_bulk: float,
     site_radius: float,
     end: int | None = None,
+    departure_index: int | None = None,
 ) -> BoilingCycle:
     """The cycle of a run: history = BoilingHistory.arrays() (times, touching, conduction_rz, latent_rz,
     convection_rz), the scene's t_w [s] and T_w - T_b [K]; the growth ends at the departure sample (departure, off the
-    wall for DEPARTURE_HOLD to the end) or at `end` (an index), else at the run's last sample."""
+    wall for DEPARTURE_HOLD to the end) or at `end` (an index), else at the run's last sample. departure_index: the
+    departure's sample found otherwise (e.g. warp_mps.bubble_tracks from the frames, which sees a bubble that leaves
+    a larger remnant on the wall); it takes precedence over both."""
     t = np.asarray(history["times"])
-    k = departure(t, history["touching"], hold=DEPARTURE_HOLD) if end is None else end
-    departed = k is not None and end is None
+    if departure_index is not None:
+        k, departed = int(departure_index), True
+    else:
+        k = departure(t, history["touching"], hold=DEPARTURE_HOLD) if end is None else end
+        departed = k is not None and end is None
     k = len(t) - 1 if k is None else int(k)
     e_w = waiting_heat(params, superheat_bulk, waiting_time) * math.pi * site_radius**2
     return BoilingCycle(
