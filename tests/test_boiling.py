@@ -380,3 +380,18 @@ def test_planar_departure_radius_balances_buoyancy_and_the_contact_lines():
     buoyancy = math.pi * r**2 * (p.density - rho_v) * p.gravity
     assert abs(buoyancy - 2.0 * SIGMA * math.sin(math.radians(45.0))) < 1e-12
     assert abs(r - 1.68e-3) < 0.005e-3
+
+
+def test_planar_equivalent_contact_angle_gives_fritz_radius_in_the_plane():
+    # theta_2D with planar_departure_radius(theta_2D) = Fritz's D_d / 2 at theta: at 45 deg
+    # sin theta_2D = pi 957.41 9.81 (1.172e-3)^2 / (2 0.0589) = 0.344, theta_2D = 20.1 deg; none at 90 deg (Fritz's
+    # 2.34 mm is beyond the 2D balance's largest radius, 2.0 mm at 90 deg).
+    from warp_mps.boiling import fritz_departure_diameter, planar_departure_radius, planar_equivalent_contact_angle
+    from warp_mps.params import ParameterError
+
+    p = _params()
+    a = planar_equivalent_contact_angle(p, 45.0)
+    assert abs(planar_departure_radius(p, a) - 0.5 * fritz_departure_diameter(p, 45.0)) < 1e-12
+    assert abs(a - 20.1) < 0.05
+    with pytest.raises(ParameterError, match="no planar equivalent"):
+        planar_equivalent_contact_angle(p, 90.0)

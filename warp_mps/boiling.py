@@ -29,6 +29,7 @@ __all__ = [
     "waiting_time",
     "fritz_departure_diameter",
     "planar_departure_radius",
+    "planar_equivalent_contact_angle",
     "EscapeRemoval",
 ]
 
@@ -227,6 +228,24 @@ def planar_departure_radius(params: MPSParams, contact_angle: float) -> float:
     rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
     pull = 2.0 * params.surface_tension * math.sin(math.radians(contact_angle))
     return math.sqrt(pull / (math.pi * (params.density - rho_v) * params.gravity))
+
+
+def planar_equivalent_contact_angle(params: MPSParams, contact_angle: float) -> float:
+    """theta_2D [deg] whose planar_departure_radius is Fritz's departure radius at contact_angle: the angle at which a
+    2D slice holds its bubble to the radius at which the 3D bubble of the angle leaves (Fritz 1935). Water at 1 atm,
+    45 deg: 20.1 deg. Why: in the plane the two contact lines pull 2 sigma sin(theta) whatever the bubble's size,
+    so at the 3D angle a 2D bubble is held to 1.68 mm instead of 1.17 mm; the slice's angle is chosen to give the
+    3D balance, not the 3D wetting. Raises ParameterError when no angle gives it (Fritz's radius beyond the
+    2D balance at 90 deg)."""
+    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    radius = 0.5 * fritz_departure_diameter(params, contact_angle)
+    s = math.pi * (params.density - rho_v) * params.gravity * radius**2 / (2.0 * params.surface_tension)
+    if not 0.0 < s <= 1.0:
+        raise ParameterError(
+            f"contact_angle = {contact_angle!r}: Fritz's radius {radius:.4g} m has no planar equivalent "
+            f"(sin theta_2D = {s:.4g})"
+        )
+    return math.degrees(math.asin(s))
 
 
 def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
