@@ -1,0 +1,58 @@
+"""The still tank under tools/bubble_rise.py's bubble (issue 9, item 5, session 7): its MPS pressure around the place
+where the bubble is cut in, against rho g (h - y), at a few times of the settling run.
+
+Water 958 kg/m^3, nu 2.94e-7 m^2/s, tank 80 mm wide, 150 mm deep (rise_run's); the band is 20-50 mm above the bed
+within 20 mm of the centre line (the R = 10 mm bubble's place), h the mean height of the top row + l0 / 2. Prints
+the band's mean ratio, its scatter, h and the count of eq. 11's free-surface rows more than 4 l0 inside the liquid
+(where they hold P = 0 against the hydrostatic rho g (h - y)) at each time.
+
+    PYTHONPATH=$PWD python tools/still_tank_pressure.py --spacing 0.002 --time-step-max 8e-4 --times 0.2 0.3 0.4
+    PYTHONPATH=$PWD python tools/still_tank_pressure.py --set particle_shifting=0.03 --set radius_laplacian=2.1
+"""
+
+import argparse
+
+import numpy as np
+import warp as wp
+
+from warp_mps.cli import parse_param_options
+from warp_mps.params import MPSParams
+from warp_mps.scenes import build_scene
+from warp_mps.solver import MPSSolver
+
+wp.config.log_level = wp.LOG_WARNING
+
+parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+parser.add_argument("--spacing", type=float, default=0.002, help="l0 [m]")
+parser.add_argument("--time-step-max", type=float, default=8.0e-4, help="[s] (rise_run's cap)")
+parser.add_argument("--times", type=float, nargs="+", default=[0.2, 0.3, 0.4, 0.5, 0.6], help="[s]")
+parser.add_argument("--depth", type=float, default=0.15)
+parser.add_argument("--width", type=float, default=0.08)
+parser.add_argument("--device", default="cpu")
+parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="any other MPSParams field")
+args = parser.parse_args()
+
+l0 = args.spacing
+p = MPSParams(particle_spacing=l0, density=958.0, kinematic_viscosity=2.82e-4 / 958.0, time_step_max=args.time_step_max)
+p = p.replace(**parse_param_options(args.set))
+scene = build_scene("still_water", p, water_depth=args.depth, tank_width=args.width, tank_height=args.depth + 0.05)
+solver = MPSSolver(scene, p, device=args.device)
+print(f"h / l0 = {args.depth / l0:.0f}, {scene.particle_count} particles, dt <= {args.time_step_max:g} s, {args.set}")
+for t in args.times:
+    solver.advance_to(t)
+    snap = solver.snapshot()
+    x, pressure, fluid = snap["positions"], snap["pressure"], snap["kinds"] == 0
+    top = np.sort(x[fluid, 1])[-int(round(args.width / l0)) :].mean() + 0.5 * l0
+    band = fluid & (x[:, 1] > 0.02) & (x[:, 1] < 0.05) & (np.abs(x[:, 0] - 0.5 * args.width) < 0.02)
+    ratio = pressure[band] / (p.density * p.gravity * (top - x[band, 1]))
+    # eq. 11's rows inside the liquid: P = 0 where the hydrostatic pressure is rho g (h - y)
+    inner = (
+        fluid
+        & (snap["free_surface"] != 0)
+        & (x[:, 1] < top - 4.0 * l0)
+        & (np.abs(x[:, 0] - 0.5 * args.width) < 0.5 * args.width - 4.0 * l0)
+    )
+    print(
+        f"t = {t:.2f} s: P / rho g (h - y) over the band {ratio.mean():.4f} (scatter {ratio.std():.4f}, "
+        f"{band.sum()} particles); h = {1e3 * top:.2f} mm; free-surface rows 4 l0 inside the liquid: {inner.sum()}"
+    )
