@@ -2,7 +2,8 @@
 where the bubble is cut in, against rho g (h - y), at a few times of the settling run.
 
 Water 958 kg/m^3, nu 2.94e-7 m^2/s, tank 80 mm wide, 150 mm deep (rise_run's); the band is 20-50 mm above the bed
-within 20 mm of the centre line (the R = 10 mm bubble's place), h the mean height of the top row + l0 / 2. Prints
+within 20 mm of the centre line (the R = 10 mm bubble's place; scaled with --depth and --width), h the mean height of
+the top row + l0 / 2. Prints
 the band's mean ratio, its scatter, h and the count of eq. 11's free-surface rows more than 4 l0 inside the liquid
 (where they hold P = 0 against the hydrostatic rho g (h - y)) at each time.
 
@@ -43,7 +44,9 @@ for t in args.times:
     snap = solver.snapshot()
     x, pressure, fluid = snap["positions"], snap["pressure"], snap["kinds"] == 0
     top = np.sort(x[fluid, 1])[-int(round(args.width / l0)) :].mean() + 0.5 * l0
-    band = fluid & (x[:, 1] > 0.02) & (x[:, 1] < 0.05) & (np.abs(x[:, 0] - 0.5 * args.width) < 0.02)
+    # the R = 10 mm bubble's place in rise_run's tank, 20-50 mm up and 20 mm either side, scaled with the tank
+    y = x[:, 1] / args.depth
+    band = fluid & (y > 0.02 / 0.15) & (y < 0.05 / 0.15) & (np.abs(x[:, 0] - 0.5 * args.width) < 0.25 * args.width)
     ratio = pressure[band] / (p.density * p.gravity * (top - x[band, 1]))
     # eq. 11's rows inside the liquid: P = 0 where the hydrostatic pressure is rho g (h - y)
     inner = (
