@@ -170,6 +170,17 @@ def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat():
     assert 2.5e-4 < h.radius[0] < 3.5e-4 and all(np.isfinite(h.radius))
 
 
+def test_run_boiling_stops_when_asked_and_keeps_what_it_measured():
+    # stop (e.g. a wall-time budget, tools/boiling_run.py --wall-limit) is polled after each step: True ends the run
+    # there, before end_time, with every measured step in the history.
+    p = _params()
+    s = MPSSolver(build_scene("nucleate_boiling", p), p, device="cpu")
+    polls = []
+    h = run_boiling(s, end_time=4.0e-4, stop=lambda: polls.append(s.time) or len(polls) >= 3)  # ~14 steps without
+    assert len(h.times) == len(h.radius) == 3 and h.times == polls
+    assert s.time < 2.0e-4
+
+
 def test_interface_release_time_gives_up_the_fraction_dt_over_tau():
     # kernels.absorb_interface_heat with tau > 0: an interface particle at T_sat + dT gives up rho C_p V dT dt / tau
     # per step as latent heat (its T falls by dT dt / tau), the rest stays; tau = 0: all of it, T = T_sat (B's rule).
