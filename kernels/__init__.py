@@ -56,6 +56,7 @@ from .potential_tension import apply_potential_tension  # issue 9, session 5: in
 from .pressure import (
     apply_surface_pressure,
     assemble_pressure_system,
+    clamp_interior_negative_pressure,
     clamp_negative_pressure,
     initial_pressure_guess,
     multiply_pressure_matrix,
@@ -125,6 +126,7 @@ __all__ = [
     "assemble_pressure_system",
     "assemble_pressure_system_quiet",
     "build_neighbor_list",
+    "clamp_interior_negative_pressure",
     "clamp_negative_pressure",
     "compute_alpha",
     "compute_beta",

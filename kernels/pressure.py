@@ -162,3 +162,12 @@ def clamp_negative_pressure(pressure: wp.array[float]):
     """Optional (not the paper's): P = max(P, 0)."""
     i = wp.tid()
     pressure[i] = wp.max(pressure[i], 0.0)
+
+
+@wp.kernel
+def clamp_interior_negative_pressure(pressure: wp.array[float], free_surface: wp.array[wp.uint8]):
+    """Optional (issue 9; not the paper's): P = max(P, 0) where i is not a free-surface row (eq. 11), so a surface
+    row keeps its Dirichlet value, negative or not."""
+    i = wp.tid()
+    if free_surface[i] == wp.uint8(0):
+        pressure[i] = wp.max(pressure[i], 0.0)

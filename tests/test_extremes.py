@@ -188,6 +188,10 @@ BAD_PARAMS = {
     "compressibility": (-1e-9, "compressibility = -1e-09: allowed range is [0, 0.001]"),
     "minimum_pressure_gradient": (1, "minimum_pressure_gradient = 1: allowed values are True, False"),
     "clamp_negative_pressure": (None, "clamp_negative_pressure = None: allowed values are True, False"),
+    "clamp_interior_negative_pressure": (
+        1,
+        "clamp_interior_negative_pressure = 1: allowed values are True, False",
+    ),
     "collision": ("false", "collision = 'false': allowed values are True, False"),
     "collision_distance": (1.5, "collision_distance = 1.5: allowed range is (0, 1]"),
     "restitution": (1.1, "restitution = 1.1: allowed range is [0, 1]"),

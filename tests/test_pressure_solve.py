@@ -393,3 +393,33 @@ def test_uniform_surface_pressure_shifts_the_solution(device):
     assert moved <= 1.0e-3 * spacing, f"a uniform surface pressure moved particles by {moved / spacing:.2g} l0"
     fluid = solver.kinds.numpy() == 0
     assert np.median(runs[1][1][fluid] - runs[0][1][fluid]) == pytest.approx(p_a, rel=1e-4)
+
+
+def test_interior_clamp_keeps_negative_surface_values(device):
+    # MPSParams.clamp_interior_negative_pressure (issue 9): P = max(P, 0) at rows that are not eq. 11's free-surface
+    # rows; a surface row keeps its Dirichlet value, negative included. Exact (a max and a copy).
+    from warp_mps import kernels as K
+
+    values = np.array([-3.0, -2.0, 1.5, -0.5, 0.0, 4.0], dtype=np.float32)
+    surface = np.array([0, 1, 0, 1, 0, 1], dtype=np.uint8)
+    pressure = wp.array(values, dtype=float, device=device)
+    wp.launch(
+        K.clamp_interior_negative_pressure,
+        dim=len(values),
+        inputs=[pressure, wp.array(surface, dtype=wp.uint8, device=device)],
+        device=device,
+    )
+    expected = np.where(surface == 1, values, np.maximum(values, 0.0))
+    assert np.array_equal(pressure.numpy(), expected)
+    # the solver launches it when asked, after the solve: the first step of a tank at rest, whose unclamped solve
+    # puts tension into the interior (measured: 90 rows down to -1476 Pa), keeps its interior rows >= 0
+    for interior_clamp in (False, True):
+        p = MPSParams(
+            particle_spacing=0.02, clamp_negative_pressure=False, clamp_interior_negative_pressure=interior_clamp
+        )
+        scene = build_scene("still_water", p, water_depth=0.2, tank_width=0.2, tank_height=0.25)
+        s = MPSSolver(scene, p, device=device)
+        s.step()
+        interior = (s.kinds.numpy() == 0) & (s.free_surface.numpy() == 0)
+        lowest = s.pressure.numpy()[interior].min()
+        assert (lowest >= 0.0) if interior_clamp else (lowest < -100.0), (interior_clamp, lowest)

@@ -265,6 +265,13 @@ class MPSParams:
     over the cut's orientation, equals sigma: the mechanical tension that a round drop's Laplace jump follows; 1.109x
     the energy's C at the defaults). The walls keep C_lw = C (1 + cos contact_angle) / 2 under either.
     warp_mps.potential_tension.potential_coefficient, docs/boiling.md."""
+    # -- issue 9, session 7: tension inside the liquid (docs/boiling.md, "What shoots a particle"). Read only with
+    # clamp_negative_pressure False; at False nothing is launched.
+    clamp_interior_negative_pressure: bool = False
+    """With clamp_negative_pressure False: set negative pressures to 0 at the rows that are not free-surface rows,
+    keeping the surface rows' (negative) Dirichlet values, e.g. a concave surface's sigma kappa < 0. Why: the
+    density source of eq. 10 puts tensions of ~20 sigma / R into thin liquid (sheets, droplets), which pull particles
+    together until they are shot apart; the textbook clamp removes them but also the concave surface's values."""
     # -- issue 5: multigrid preconditioner of the pressure CG (warp_mps.multigrid, docs/multigrid.md). The default
     # "jacobi" is the path above, bit-identical; the multigrid fields are read only with "multigrid".
     pressure_preconditioner: str = "jacobi"
@@ -435,6 +442,7 @@ class MPSParams:
             "cg_fail_on_cap",
             "minimum_pressure_gradient",
             "clamp_negative_pressure",
+            "clamp_interior_negative_pressure",
             "collision",
             "stage_graphs",
             "mafl_limiter",

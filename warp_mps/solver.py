@@ -737,6 +737,13 @@ class MPSSolver:
             wp.launch(K.cast_values, dim=self.particle_count, inputs=[self.pcg.x, self.pressure], device=self.device)
         if self.params.clamp_negative_pressure:
             wp.launch(K.clamp_negative_pressure, dim=self.particle_count, inputs=[self.pressure], device=self.device)
+        elif self.params.clamp_interior_negative_pressure:  # issue 9, session 7
+            wp.launch(
+                K.clamp_interior_negative_pressure,
+                dim=self.particle_count,
+                inputs=[self.pressure, self.free_surface],
+                device=self.device,
+            )
 
     def _correct(self) -> None:
         if self.params.cmps_gradient:
