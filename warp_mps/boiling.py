@@ -27,6 +27,7 @@ __all__ = [
     "initial_temperature",
     "vapour_temperature",
     "waiting_time",
+    "vapour_density",
     "fritz_departure_diameter",
     "planar_departure_radius",
     "planar_equivalent_contact_angle",
@@ -147,7 +148,7 @@ def vapour_temperature(params: MPSParams, radius: float) -> float:
     pressure (Clausius-Clapeyron, dT = T_sat dp / (rho_v h_fg), rho_v = p_0 / (R_v T_sat); dp = (d - 1) sigma / R,
     the scene's own jump: sigma / R in 2D). 110 C wall, R = 0.3 mm, sigma = 0.0589 N/m: T_sat + 0.055 K."""
     t_sat = params.saturation_temperature
-    rho_v = params.ambient_pressure / (params.vapour_gas_constant * t_sat)
+    rho_v = vapour_density(params)
     jump = (params.dim - 1) * params.surface_tension / radius
     return t_sat * (1.0 + jump / (rho_v * params.latent_heat))
 
@@ -212,10 +213,15 @@ def initial_temperature(
     return params.saturation_temperature + (t - params.saturation_temperature) * s
 
 
+def vapour_density(params: MPSParams) -> float:
+    """rho_v [kg/m^3] of the ideal vapour at p_0 and T_sat: p_0 / (R_v T_sat), 0.588 kg/m^3 for steam at 1 atm."""
+    return params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+
+
 def fritz_departure_diameter(params: MPSParams, contact_angle: float) -> float:
     """D_d = 0.0208 theta sqrt(sigma / (g (rho_l - rho_v))) [m], theta in degrees (Fritz 1935), rho_v of the ideal
     vapour at p_0 and T_sat. Water at 1 atm, 45 deg: D_d = 2.34 mm, a departure radius of 1.17 mm."""
-    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    rho_v = vapour_density(params)
     return 0.0208 * contact_angle * math.sqrt(params.surface_tension / (params.gravity * (params.density - rho_v)))
 
 
@@ -225,7 +231,7 @@ def planar_departure_radius(params: MPSParams, contact_angle: float) -> float:
     force balance taken in the plane, where buoyancy grows as R^2 (not R^3) against a contact force that does not
     grow with the base. Water at 1 atm, 45 deg: 1.68 mm (Fritz's 3D radius: 1.17 mm). The Laplace pressure on the
     base is left out (it presses the bubble onto the wall): an estimate of the order, not a correlation."""
-    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    rho_v = vapour_density(params)
     pull = 2.0 * params.surface_tension * math.sin(math.radians(contact_angle))
     return math.sqrt(pull / (math.pi * (params.density - rho_v) * params.gravity))
 
@@ -237,7 +243,7 @@ def planar_equivalent_contact_angle(params: MPSParams, contact_angle: float) -> 
     so at the 3D angle a 2D bubble is held to 1.68 mm instead of 1.17 mm; the slice's angle is chosen to give the
     3D balance, not the 3D wetting. Raises ParameterError when no angle gives it (Fritz's radius beyond the
     2D balance at 90 deg)."""
-    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    rho_v = vapour_density(params)
     radius = 0.5 * fritz_departure_diameter(params, contact_angle)
     s = math.pi * (params.density - rho_v) * params.gravity * radius**2 / (2.0 * params.surface_tension)
     if not 0.0 < s <= 1.0:

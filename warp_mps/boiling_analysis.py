@@ -386,7 +386,9 @@ def rohsenow_heat_flux(params: MPSParams, wall_superheat, c_sf: float = 0.013, n
     """Nucleate pool boiling curve of Rohsenow 1952 (Trans. ASME 74, 969) [W/m^2]:
     q = mu_l h_fg sqrt(g (rho_l - rho_v) / sigma) (C_p dT_w / (C_sf h_fg Pr^n))^3, n = 1 for water; C_sf = 0.013
     (water on copper and platinum, Rohsenow's table). Saturated boiling; water at 1 atm: 10 K -> 141 kW/m^2."""
-    rho_v = params.ambient_pressure / (params.vapour_gas_constant * params.saturation_temperature)
+    from .boiling import vapour_density
+
+    rho_v = vapour_density(params)
     mu = params.kinematic_viscosity * params.density
     pr = mu * params.specific_heat / params.thermal_conductivity
     cap = math.sqrt(params.gravity * (params.density - rho_v) / params.surface_tension)

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .boiling_analysis import DEPARTURE_HOLD, departure, equivalent_radius, touches_wall
-from .bubbles import find_voids
+from .bubbles import INACTIVE, find_voids
 from .params import MPSParams
 
 __all__ = [
@@ -47,9 +47,6 @@ __all__ = [
     "track_bubbles",
     "MAX_SPEED",
 ]
-
-ACTIVE_KINDS = (0, 1, 2)
-"""Fluid, wall, dummy (kernels/constants.py): what the solver's void detection rasterises (kinds != INACTIVE)."""
 
 MAX_SPEED = 0.5
 """[m/s] The fastest a void is taken to move between frames for the nearest-centroid fallback: above the terminal rise
@@ -104,7 +101,7 @@ def frame_voids(positions, kinds, params: MPSParams, *, time: float = 0.0, minim
     dim = p.dim
     l0 = p.particle_spacing
     cell = p.bubble_cell_ratio * l0
-    active = np.isin(np.asarray(kinds), ACTIVE_KINDS)
+    active = np.asarray(kinds) != INACTIVE  # what the solver rasterises (VapourBubbles.fill)
     x = np.asarray(positions, dtype=np.float64)[active, :dim]
     found = find_voids(x, p)
     voids = []
