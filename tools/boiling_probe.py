@@ -18,8 +18,7 @@ import numpy as np
 import warp as wp
 
 from warp_mps import MPSSolver, build_scene
-from warp_mps.boiling import scene_params
-from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, run_boiling
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, run_boiling, run_params
 from warp_mps.cli import parse_param_options
 from warp_mps.solver import SimulationDiverged
 
@@ -37,9 +36,7 @@ parser.add_argument("--show", action="store_true", help="print the fastest parti
 parser.add_argument("--out", required=True, help="pickle of the kept steps and the history")
 args = parser.parse_args()
 
-p = scene_params(
-    args.spacing, contact_angle=args.contact_angle, bubble_keep_fragment_vapour=True, **parse_param_options(args.set)
-)
+p = run_params({"args": {**vars(args), **parse_param_options(args.set)}})  # tools/boiling_run.py's, with --set
 scene = build_scene(
     "nucleate_boiling", p, wall_temperature=273.15 + args.wall, balanced_start=True, contact_angle=args.contact_angle
 )

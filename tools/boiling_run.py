@@ -14,8 +14,8 @@ import numpy as np
 import warp as wp
 
 from warp_mps import MPSSolver, build_scene
-from warp_mps.boiling import fritz_departure_diameter, scene_params
-from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, run_boiling
+from warp_mps.boiling import RELEASE_TIME_RATIO, VISCOSITY_FACTOR, fritz_departure_diameter
+from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, run_boiling, run_params
 from warp_mps.solver import SimulationDiverged
 
 wp.config.log_level = wp.LOG_WARNING
@@ -25,8 +25,10 @@ parser.add_argument("--wall", type=float, default=110.0, help="T_w [C]")
 parser.add_argument("--end-time", type=float, default=0.08)
 parser.add_argument("--frame-dt", type=float, default=2.0e-3)
 parser.add_argument("--spacing", type=float, default=1.0e-4)
-parser.add_argument("--viscosity-factor", type=float, default=30.0)
-parser.add_argument("--release-time-ratio", type=float, default=0.5, help="tau alpha / l0^2 (0: engineer B's rule)")
+parser.add_argument("--viscosity-factor", type=float, default=VISCOSITY_FACTOR)
+parser.add_argument(
+    "--release-time-ratio", type=float, default=RELEASE_TIME_RATIO, help="tau alpha / l0^2 (0: engineer B's rule)"
+)
 parser.add_argument("--land-on-frames", action="store_true", help="steps shortened to land on each frame (advance_to)")
 parser.add_argument("--unbalanced-start", action="store_true", help="balanced_start = False (the first slice's start)")
 parser.add_argument("--contact-angle", type=float, default=45.0, help="[deg], in the liquid (the paper's: 45)")
@@ -36,13 +38,7 @@ parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
 parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the run stops (0: none)")
 args = parser.parse_args()
 
-p = scene_params(
-    args.spacing,
-    viscosity_factor=args.viscosity_factor,
-    release_time_ratio=args.release_time_ratio,
-    bubble_keep_fragment_vapour=not args.vent_fragments,
-    contact_angle=args.contact_angle,
-)
+p = run_params({"args": vars(args)})  # the rule tools/boiling_tracks.py and boiling_plots.py rebuild it by
 scene = build_scene(
     "nucleate_boiling",
     p,

@@ -422,8 +422,9 @@ def lattice_spacing(frame) -> float:
 
 
 def run_params(run: dict) -> MPSParams:
-    """The params of the run, rebuilt as tools/boiling_run.py builds them (its defaults where an older pickle lacks an
-    argument); an argument named as an MPSParams field is passed on too. l0: args spacing, else the pool depth over
+    """The params of a run from its arguments (tools/boiling_run.py builds them with this, and its pickles keep the
+    arguments; its defaults where an older pickle lacks one); an argument named as an MPSParams field is passed on
+    too. l0: args spacing, else the pool depth over
     args resolution (the example's), else the first frame's lattice."""
     run_args = run.get("args", {})
     spacing = run_args.get("spacing")
@@ -433,12 +434,12 @@ def run_params(run: dict) -> MPSParams:
         spacing = lattice_spacing(run["frames"][0])
     fields = {f.name for f in dataclasses.fields(MPSParams)}
     extra = {k: v for k, v in run_args.items() if k in fields and k != "contact_angle"}
-    from .boiling import scene_params
+    from .boiling import RELEASE_TIME_RATIO, VISCOSITY_FACTOR, scene_params
 
     return scene_params(
         spacing,
-        viscosity_factor=run_args.get("viscosity_factor", 30.0),
-        release_time_ratio=run_args.get("release_time_ratio", 0.5),
+        viscosity_factor=run_args.get("viscosity_factor", VISCOSITY_FACTOR),
+        release_time_ratio=run_args.get("release_time_ratio", RELEASE_TIME_RATIO),
         bubble_keep_fragment_vapour=not run_args.get("vent_fragments", False),
         contact_angle=run_args.get("contact_angle", 45.0),
         **extra,
