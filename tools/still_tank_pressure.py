@@ -16,9 +16,8 @@ import argparse
 import numpy as np
 import warp as wp
 
+from warp_mps.bubbles import rise_tank
 from warp_mps.cli import parse_param_options
-from warp_mps.params import MPSParams
-from warp_mps.scenes import build_scene
 from warp_mps.solver import MPSSolver
 
 wp.config.log_level = wp.LOG_WARNING
@@ -34,9 +33,9 @@ parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", h
 args = parser.parse_args()
 
 l0 = args.spacing
-p = MPSParams(particle_spacing=l0, density=958.0, kinematic_viscosity=2.82e-4 / 958.0, time_step_max=args.time_step_max)
-p = p.replace(**parse_param_options(args.set))
-scene = build_scene("still_water", p, water_depth=args.depth, tank_width=args.width, tank_height=args.depth + 0.05)
+scene, p = rise_tank(
+    l0, width=args.width, depth=args.depth, time_step_max=args.time_step_max, changes=parse_param_options(args.set)
+)
 solver = MPSSolver(scene, p, device=args.device)
 print(f"h / l0 = {args.depth / l0:.0f}, {scene.particle_count} particles, dt <= {args.time_step_max:g} s, {args.set}")
 for t in args.times:

@@ -488,6 +488,18 @@ def nose_radius(cells: np.ndarray, cell: float, fit_width: float) -> float:
     return float(-1.0 / (2.0 * c2)) if c2 < 0 else float("nan")
 
 
+def rise_tank(spacing: float, *, width: float, depth: float, time_step_max: float, changes: dict | None = None):
+    """(scene, params) of rise_run's still tank, before settling: water at 100 C (rho 958 kg/m^3, nu 2.94e-7 m^2/s)
+    depth [m] deep in a tank width [m] wide and 50 mm taller, l0 = spacing, steps capped at time_step_max [s];
+    changes: further MPSParams fields, applied before the scene is built (tools/still_tank_pressure.py)."""
+    from .scenes import build_scene
+
+    p = MPSParams(
+        particle_spacing=spacing, density=958.0, kinematic_viscosity=2.82e-4 / 958.0, time_step_max=time_step_max
+    ).replace(**(changes or {}))
+    return build_scene("still_water", p, water_depth=depth, tank_width=width, tank_height=depth + 0.05), p
+
+
 def rise_run(
     *,
     spacing: float = 0.001,
@@ -520,13 +532,9 @@ def rise_run(
     settle_with_surface_tension: the settling run too uses the rise's parameters (issue 9, session 5: the pair
     potential puts the cohesive tension T into the whole tank's pressure, which then settles before the bubble).
     stop: a callable polled after each step of the rise; True ends it there (a wall-time budget)."""
-    from .scenes import build_scene
     from .solver import MPSSolver
 
-    p = MPSParams(
-        particle_spacing=spacing, density=958.0, kinematic_viscosity=2.82e-4 / 958.0, time_step_max=time_step_max
-    )
-    scene = build_scene("still_water", p, water_depth=depth, tank_width=width, tank_height=depth + 0.05)
+    scene, p = rise_tank(spacing, width=width, depth=depth, time_step_max=time_step_max)
     # issue 9 (engineer A): surface tension on the rise only (the settling run is the same either way)
     rise = p.replace(surface_tension=surface_tension, outermost_surface_rows=outermost_surface_rows, **(changes or {}))
     scene = settled(scene, rise if settle_with_surface_tension else p, duration=settle, device=device)
