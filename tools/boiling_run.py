@@ -16,6 +16,7 @@ import warp as wp
 from warp_mps import MPSSolver, build_scene
 from warp_mps.boiling import RELEASE_TIME_RATIO, VISCOSITY_FACTOR, fritz_departure_diameter
 from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, run_boiling, run_params
+from warp_mps.cli import parse_param_options
 from warp_mps.solver import SimulationDiverged
 
 wp.config.log_level = wp.LOG_WARNING
@@ -36,9 +37,12 @@ parser.add_argument("--vent-fragments", action="store_true", help="bubble_keep_f
 parser.add_argument("--out", type=str, required=True, help="pickle of histories and frames")
 parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
 parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the run stops (0: none)")
+parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="any other MPSParams field")
 args = parser.parse_args()
 
-p = run_params({"args": vars(args)})  # the rule tools/boiling_tracks.py and boiling_plots.py rebuild it by
+# the rule tools/boiling_tracks.py and boiling_plots.py rebuild it by (the pickle keeps these arguments)
+run_args = {**vars(args), **parse_param_options(args.set)}
+p = run_params({"args": run_args})
 scene = build_scene(
     "nucleate_boiling",
     p,
@@ -100,5 +104,5 @@ print(f"{len(a['times'])} steps in {wall:.0f} s on {args.device} ({1e3 * wall / 
 with open(args.out, "wb") as f:
     info = {k: v for k, v in scene.info.items() if isinstance(v, float | int | tuple)}
     pickle.dump(
-        dict(args=vars(args), history=a, frames=h.frames, failure=failure, info=info, fritz_radius=fritz, wall=wall), f
+        dict(args=run_args, history=a, frames=h.frames, failure=failure, info=info, fritz_radius=fritz, wall=wall), f
     )
