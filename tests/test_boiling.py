@@ -406,3 +406,28 @@ def test_planar_equivalent_contact_angle_gives_fritz_radius_in_the_plane():
     assert abs(a - 20.1) < 0.05
     with pytest.raises(ParameterError, match="no planar equivalent"):
         planar_equivalent_contact_angle(p, 90.0)
+
+
+def test_scene_clamps_interior_tension_and_keeps_the_surface_laplace_values():
+    # The scene's default (session 8, docs/boiling.md "The interior clamp as the scene's default"): negative pressures
+    # are set to 0 on the rows that are not free-surface rows (clamp_interior_negative_pressure), and kept on the
+    # free-surface rows, whose Dirichlet values carry the Laplace jump (the bubble's concave surface: -sigma kappa,
+    # sigma / R_0 = 196 Pa at the placed bubble). Over the first 30 steps (~1 ms) the interior stays >= 0 exactly,
+    # and the surface rows go below -sigma / R_0 / 2. Without the clamp the same steps put tension inside the liquid
+    # (-150 Pa here), the tension that shot particles apart in the longer runs (tools/boiling_probe.py).
+    for interior in (True, False):
+        p = _params(clamp_interior_negative_pressure=interior)
+        s = MPSSolver(build_scene("nucleate_boiling", p), p, device="cpu")
+        inside, surface = [], []
+        for _ in range(30):
+            s.step()
+            snap = s.snapshot()
+            solved = snap["kinds"] <= 1  # fluid and wall rows (dummies and vapour slots are not solved)
+            rows = snap["free_surface"] != 0
+            inside.append(snap["pressure"][solved & ~rows].min())
+            surface.append(snap["pressure"][solved & rows].min())
+        if interior:
+            assert min(inside) == 0.0, min(inside)
+        else:
+            assert min(inside) < -0.25 * SIGMA / 3.0e-4, min(inside)
+        assert min(surface) < -0.5 * SIGMA / 3.0e-4, min(surface)

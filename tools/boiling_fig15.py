@@ -97,7 +97,7 @@ for c_sf, style in ((0.013, "-"), (0.0068, ":")):
         lw=1,
         label=f"Rohsenow 1952, C_sf = {c_sf}",
     )
-for sel, fill, note in ((done, None, "departed"), (~done, "none", "no departure: t_d = 80 ms")):
+for sel, fill, note in ((done, None, "departed"), (~done, "none", f"no departure: t_d = {1e3 * args.growth_end:g} ms")):
     if sel.any():
         ax.plot(
             dt[sel], 1e-3 * q[sel], "ro", ms=7, mfc=fill, label=f"N_a E_cycle / t_cycle, Lemmert & Chawla N_a ({note})"

@@ -5,7 +5,10 @@ Water 958 kg/m^3, nu 2.94e-7 m^2/s, tank 80 mm wide, 150 mm deep (rise_run's); t
 within 20 mm of the centre line (the R = 10 mm bubble's place; scaled with --depth and --width), h the mean height of
 the top row + l0 / 2. Prints
 the band's mean ratio, its scatter, h and the count of eq. 11's free-surface rows more than 4 l0 inside the liquid
-(where they hold P = 0 against the hydrostatic rho g (h - y)) at each time.
+(where they hold P = 0 against the hydrostatic rho g (h - y)) at each time, and where the motion is: the fastest
+fluid speed, the share of the kinetic energy in the top fifth of the liquid, and the share of the vertical velocity
+1-6 l0 under the surface that alternates from one lattice column to the next (1: every column moves against its
+neighbours; ~0.1 for random motion of ~100 particles).
 
     PYTHONPATH=$PWD python tools/still_tank_pressure.py --spacing 0.002 --time-step-max 8e-4 --times 0.2 0.3 0.4
     PYTHONPATH=$PWD python tools/still_tank_pressure.py --set particle_shifting=0.03 --set radius_laplacian=2.1
@@ -54,7 +57,18 @@ for t in args.times:
         & (x[:, 1] < top - 4.0 * l0)
         & (np.abs(x[:, 0] - 0.5 * args.width) < 0.5 * args.width - 4.0 * l0)
     )
+    # where the motion is: the fastest fluid speed, the kinetic energy's share in the top fifth of the liquid, and
+    # how much of the vertical motion 1-6 l0 under the surface alternates from one lattice column to the next
+    speed = np.linalg.norm(snap["velocities"][fluid], axis=1)
+    xf = x[fluid]
+    top_share = (speed[xf[:, 1] > 0.8 * top] ** 2).sum() / max((speed**2).sum(), 1e-300)
+    under = (xf[:, 1] < top - 0.5 * l0) & (xf[:, 1] > top - 6.5 * l0)
+    vy = snap["velocities"][fluid][under, 1]
+    parity = 1.0 - 2.0 * (np.floor(xf[under, 0] / l0).astype(int) % 2)
+    odd_even = abs((vy * parity).sum()) / max(np.abs(vy).sum(), 1e-300)
     print(
         f"t = {t:.2f} s: P / rho g (h - y) over the band {ratio.mean():.4f} (scatter {ratio.std():.4f}, "
-        f"{band.sum()} particles); h = {1e3 * top:.2f} mm; free-surface rows 4 l0 inside the liquid: {inner.sum()}"
+        f"{band.sum()} particles); h = {1e3 * top:.2f} mm; free-surface rows 4 l0 inside the liquid: {inner.sum()}; "
+        f"max |u| {speed.max():.4f} m/s, KE in the top fifth {top_share:.2f}, column-alternating share of v_y under "
+        f"the surface {odd_even:.2f}"
     )
