@@ -7,8 +7,8 @@ the top row + l0 / 2. Prints
 the band's mean ratio, its scatter, h and the count of eq. 11's free-surface rows more than 4 l0 inside the liquid
 (where they hold P = 0 against the hydrostatic rho g (h - y)) at each time, and where the motion is: the fastest
 fluid speed, the share of the kinetic energy in the top fifth of the liquid, and the share of the vertical velocity
-1-6 l0 under the surface that alternates from one lattice column to the next (1: every column moves against its
-neighbours; ~0.1 for random motion of ~100 particles).
+1-6 l0 under the surface that alternates from one lattice column to the next, row by row and half by half (1: every
+column moves against its neighbours; ~0.2 for random motion of ~10 particles a row and half).
 
     PYTHONPATH=$PWD python tools/still_tank_pressure.py --spacing 0.002 --time-step-max 8e-4 --times 0.2 0.3 0.4
     PYTHONPATH=$PWD python tools/still_tank_pressure.py --set particle_shifting=0.03 --set radius_laplacian=2.1
@@ -64,8 +64,14 @@ for t in args.times:
     top_share = (speed[xf[:, 1] > 0.8 * top] ** 2).sum() / max((speed**2).sum(), 1e-300)
     under = (xf[:, 1] < top - 0.5 * l0) & (xf[:, 1] > top - 6.5 * l0)
     vy = snap["velocities"][fluid][under, 1]
-    parity = 1.0 - 2.0 * (np.floor(xf[under, 0] / l0).astype(int) % 2)
-    odd_even = abs((vy * parity).sum()) / max(np.abs(vy).sum(), 1e-300)
+    column = np.floor(xf[under, 0] / l0).astype(int)
+    row = np.floor((top - xf[under, 1]) / l0).astype(int)
+    parity = 1.0 - 2.0 * (column % 2)
+    # per row and per half of the tank (the mode is mirror-symmetric about the centre line, so its parity flips there)
+    half = (xf[under, 0] > 0.5 * args.width).astype(int)
+    key = 2 * row + half
+    alternating = np.abs(np.bincount(key, weights=vy * parity)).sum()
+    odd_even = alternating / max(np.abs(vy).sum(), 1e-300)
     print(
         f"t = {t:.2f} s: P / rho g (h - y) over the band {ratio.mean():.4f} (scatter {ratio.std():.4f}, "
         f"{band.sum()} particles); h = {1e3 * top:.2f} mm; free-surface rows 4 l0 inside the liquid: {inner.sum()}; "
