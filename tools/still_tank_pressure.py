@@ -12,9 +12,15 @@ column moves against its neighbours; ~0.2 for random motion of ~10 particles a r
 
     PYTHONPATH=$PWD python tools/still_tank_pressure.py --spacing 0.002 --time-step-max 8e-4 --times 0.2 0.3 0.4
     PYTHONPATH=$PWD python tools/still_tank_pressure.py --set particle_shifting=0.03 --set radius_laplacian=2.1
+    PYTHONPATH=$PWD python tools/still_tank_pressure.py --width 0.04 --time-step-max 2e-4 --lid --times 0.04 0.08
+
+--solved-wall-layers N makes the first N wall layers solved (kind wall) and the rest dummies (the scene: 1);
+--lid closes the tank on the water with 4 lattice layers (the first solved), so there is no free surface, and the
+band's ratio is then (P - P of the top 3 fluid rows) / (rho g dy) (session 8).
 """
 
 import argparse
+import dataclasses
 
 import numpy as np
 import warp as wp
@@ -33,12 +39,30 @@ parser.add_argument("--depth", type=float, default=0.15)
 parser.add_argument("--width", type=float, default=0.08)
 parser.add_argument("--device", default="cpu")
 parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="any other MPSParams field")
+parser.add_argument("--solved-wall-layers", type=int, default=1, help="wall layers in the pressure solve (1-3)")
+parser.add_argument("--lid", action="store_true", help="close the tank on the water: no free surface")
 args = parser.parse_args()
+if not 1 <= args.solved_wall_layers <= 3:
+    parser.error("--solved-wall-layers: 1 to 3 (a 4th solved layer would be a free-surface row at the outside)")
 
 l0 = args.spacing
 scene, p = rise_tank(
     l0, width=args.width, depth=args.depth, time_step_max=args.time_step_max, changes=parse_param_options(args.set)
 )
+x0, kinds = scene.positions, scene.kinds.copy()
+outside = np.maximum.reduce([-x0[:, 0], x0[:, 0] - args.width, -x0[:, 1]])  # distance out of the inner tank
+kinds[(kinds == 2) & (np.ceil(outside / l0 - 1e-6) <= args.solved_wall_layers)] = 1
+positions = x0
+if args.lid:  # side walls cut at the water's top, 4 lattice rows over it (the first solved inside the tank)
+    keep = (kinds == 0) | (x0[:, 1] < args.depth)
+    lx = (np.arange(int(round(args.width / l0)) + 8) - 3.5) * l0
+    ly = args.depth + (np.arange(4) + 0.5) * l0
+    gx, gy = np.meshgrid(lx, ly, indexing="ij")
+    lid = np.stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)], axis=1).astype(np.float32)
+    lid_kinds = np.where((gy.ravel() < args.depth + l0) & (gx.ravel() > 0) & (gx.ravel() < args.width), 1, 2)
+    positions = np.concatenate([x0[keep], lid])
+    kinds = np.concatenate([kinds[keep], lid_kinds.astype(np.int8)])
+scene = dataclasses.replace(scene, positions=positions, velocities=np.zeros_like(positions), kinds=kinds)
 solver = MPSSolver(scene, p, device=args.device)
 print(f"h / l0 = {args.depth / l0:.0f}, {scene.particle_count} particles, dt <= {args.time_step_max:g} s, {args.set}")
 for t in args.times:
@@ -49,7 +73,11 @@ for t in args.times:
     # the R = 10 mm bubble's place in rise_run's tank, 20-50 mm up and 20 mm either side, scaled with the tank
     y = x[:, 1] / args.depth
     band = fluid & (y > 0.02 / 0.15) & (y < 0.05 / 0.15) & (np.abs(x[:, 0] - 0.5 * args.width) < 0.25 * args.width)
-    ratio = pressure[band] / (p.density * p.gravity * (top - x[band, 1]))
+    if args.lid:  # no P = 0 surface: the pressure difference to the top fluid rows
+        rows = fluid & (x[:, 1] > args.depth - 3.0 * l0)
+        ratio = (pressure[band] - pressure[rows].mean()) / (p.density * p.gravity * (x[rows, 1].mean() - x[band, 1]))
+    else:
+        ratio = pressure[band] / (p.density * p.gravity * (top - x[band, 1]))
     # eq. 11's rows inside the liquid: P = 0 where the hydrostatic pressure is rho g (h - y)
     inner = (
         fluid
