@@ -88,3 +88,41 @@ def apply_pressure_gradient(
         positions,
         velocities,
     )
+
+
+@wp.kernel
+def filter_grid_velocity(
+    c: MPSConstants,
+    strength: float,
+    positions_in: wp.array[wp.vec3],
+    velocities_in: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    time_step: wp.array[float],
+    positions_out: wp.array[wp.vec3],
+    velocities_out: wp.array[wp.vec3],
+):
+    """u_i += strength sum_j w_ij (u_j - u_i) / sum_j w_ij over the fluid neighbours within eq. 5's r_e, and
+    r_i += dt (that change), for fluid i (MPSParams.velocity_filter). The column-alternating mode of still water
+    leaves eq. 5's n unchanged to first order, so no pressure equation restores it (tools/projection_gain.py); this
+    damps it by ~strength a step, a smooth flow of wavenumber k by ~strength (k l0)^2. Fluid neighbours only: the
+    walls add no drag. positions_in and velocities_in are copies of the step's (a gather, not an update in place)."""
+    i = wp.tid()
+    if kinds[i] != FLUID:
+        return
+    xi = positions_in[i]
+    ui = velocities_in[i]
+    total = wp.vec3(0.0)
+    weights = float(0.0)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        if kinds[j] == FLUID:
+            w = weight(wp.length(positions_in[j] - xi), c.radius_number_density)
+            if w > 0.0:
+                total += w * (velocities_in[j] - ui)
+                weights += w
+    if weights > 0.0:
+        du = total * (strength / weights)
+        velocities_out[i] = ui + du
+        positions_out[i] = xi + du * time_step[0]

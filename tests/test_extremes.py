@@ -215,6 +215,7 @@ BAD_PARAMS = {
     "higher_order_laplacian": (1, "higher_order_laplacian = 1: allowed values are True, False"),
     "cmps_gradient": ("yes", "cmps_gradient = 'yes': allowed values are True, False"),
     "particle_shifting": (11.0, "particle_shifting = 11.0: allowed range is [0, 10]"),
+    "velocity_filter": (0.6, "velocity_filter = 0.6: allowed range is [0, 0.5]"),  # session 8
     # issue 9 (engineer A): surface tension and contact angle
     "surface_tension": (-0.1, "surface_tension = -0.1: allowed range is [0, 10]"),
     "contact_angle": (180.0, "contact_angle = 180.0: allowed range is (0, 180) deg"),

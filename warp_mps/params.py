@@ -182,6 +182,13 @@ class MPSParams:
     particle_shifting: float = 0.0
     """A of the particle shift dr_i = -A l0^2 grad(n)_i / n0 after each step (Fickian shifting of Lind et al.
     2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
+    velocity_filter: float = 0.0
+    """EPS of a grid-scale velocity filter after each correction, u_i += EPS sum_j w (u_j - u_i) / sum_j w over the
+    fluid neighbours within eq. 5's r_e (kernels.correction.filter_grid_velocity); 0 = off. Session 8: the paper's
+    operator pair leaves still water under gravity a column-alternating mode of slightly negative gain (growing
+    ~3.7 % a step at relaxation 0.2, tools/projection_gain.py), which no density source restores. The filter damps
+    it by ~EPS a step and a smooth flow of wavenumber k by ~EPS (k l0)^2 (an artificial viscosity of ~EPS l0^2 / dt
+    at the grid scale)."""
     # -- issue 9 (engineer A): surface tension and contact angle (warp_mps.surface_tension, kernels.surface_tension).
     # Off at surface_tension = 0: nothing is allocated or launched. 2D only.
     surface_tension: float = 0.0
@@ -327,6 +334,7 @@ class MPSParams:
             )
         _check_range("mixed_source_weight", self.mixed_source_weight, 0.0, 1.0)
         _check_range("particle_shifting", self.particle_shifting, 0.0, 10.0)
+        _check_range("velocity_filter", self.velocity_filter, 0.0, 0.5)
         if self.higher_order_laplacian and self.dim != 2:
             raise ParameterError(
                 f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "

@@ -143,6 +143,9 @@ class MPSSolver:
             self._minimum_pressure = wp.zeros(n, dtype=float, device=d)
         if params.particle_shifting > 0.0:
             self._shift = wp.zeros_like(self.positions)
+        if params.velocity_filter > 0.0:  # copies the filter gathers from
+            self._filter_velocities = wp.zeros_like(self.velocities)
+            self._filter_positions = wp.zeros_like(self.positions)
         if params.pressure_source == "ecs":  # n^k, (Dn/Dt)^k of the error-compensating terms
             self._density_k = wp.zeros(n, dtype=float, device=d)
             self._rate_k = wp.zeros(n, dtype=float, device=d)
@@ -421,6 +424,8 @@ class MPSSolver:
     def _stages_after_solve(self) -> None:
         self._store_pressure()
         self._correct()  # pressure gradient (eq. 6) -> u, r at n+1
+        if self.params.velocity_filter > 0.0:
+            self._filter_grid_velocity()  # damps the column-alternating mode (optional, session 8)
         if self.params.particle_shifting > 0.0:
             self._shift_particles()  # Fickian shifting (Lind et al. 2012; optional, issue 8)
         if self.surface_tension is not None and self.params.interface_shifting > 0.0:
@@ -764,6 +769,26 @@ class MPSSolver:
                 self.pressure,
                 self.kinds,
                 *surface,
+                self.neighbors,
+                self.neighbor_counts,
+                self._time_step,
+            ],
+            outputs=[self.positions, self.velocities],
+            device=self.device,
+        )
+
+    def _filter_grid_velocity(self) -> None:
+        wp.copy(self._filter_velocities, self.velocities)
+        wp.copy(self._filter_positions, self.positions)
+        wp.launch(
+            K.filter_grid_velocity,
+            dim=self.particle_count,
+            inputs=[
+                self.constants,
+                float(self.params.velocity_filter),
+                self._filter_positions,
+                self._filter_velocities,
+                self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
                 self._time_step,

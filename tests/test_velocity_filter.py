@@ -1,0 +1,79 @@
+"""The grid-scale velocity filter (MPSParams.velocity_filter, kernels.correction.filter_grid_velocity; session 8,
+docs/boiling.md "Where the still tank's motion is", docs/stability.md).
+
+References:
+* On a perfect lattice the filter's change is exact arithmetic on eq. 5's weights: u_i += EPS sum_j w (u_j - u_i) /
+  sum_j w. A uniform velocity is left alone (every difference is 0). A vertical velocity alternating from column to
+  column, +-U, changes by -EPS 2 U S_odd / n0, with S_odd the weights of the neighbours in the odd columns
+  ((+-1, 0): 2 x 1.1; (+-1, +-1): 4 x (2.1 / sqrt 2 - 1)) and n0 their sum with the even ones: a factor 1.266 EPS.
+  The tolerance is float32's on sums of ~12 terms of order 1: 1e-5 relative.
+* Still water stays still: u = 0 exactly. The scheme's own column-alternating mode grows ~3.7 % a step in a still
+  tank (tools/projection_gain.py); the filter at EPS = 0.1 damps it by ~12.7 % a step, so a 10 x 30 l0 tank at
+  dt = 2e-4 s keeps max |u| below 1e-3 m/s (0.13 % of sqrt(g h) = 0.77 m/s) over 750 steps. Without the filter
+  the same tank reaches 0.079 m/s by 0.15 s: if that stops, docs/stability.md's finding needs updating.
+"""
+
+import math
+
+import numpy as np
+import pytest
+import warp as wp
+
+from warp_mps import MPSParams, MPSSolver, ParameterError
+from warp_mps.bubbles import rise_tank
+from warp_mps.surface_tension import static_drop
+
+wp.config.log_level = wp.LOG_WARNING
+
+L0 = 1.0e-3
+
+
+def _filtered(velocity_of, eps):
+    """A lattice disc of fluid (zero gravity, no walls) with velocities velocity_of(x); one filter pass."""
+    p = MPSParams(particle_spacing=L0, velocity_filter=eps)
+    solver = MPSSolver(static_drop(p, 12 * L0), p, device="cpu")
+    x = solver.snapshot()["positions"]
+    u0 = velocity_of(x).astype(np.float32)
+    solver.velocities.assign(u0)
+    solver._build_neighbors()
+    solver._filter_grid_velocity()
+    interior = np.hypot(x[:, 0], x[:, 1]) < 9 * L0  # full neighbourhoods (r_e = 2.1 l0 inside the disc)
+    return x, u0, solver.velocities.numpy(), interior
+
+
+def test_filter_leaves_a_uniform_flow_alone():
+    x, u0, u, _ = _filtered(lambda x: np.tile([0.3, -0.2, 0.0], (len(x), 1)), 0.1)
+    assert np.array_equal(u, u0)
+
+
+def test_filter_damps_the_column_alternating_mode_by_its_lattice_factor():
+    eps, amplitude = 0.1, 0.01
+    column = lambda x: np.floor(x[:, 0] / L0).astype(int)  # noqa: E731
+    x, u0, u, interior = _filtered(
+        lambda x: np.stack([0 * x[:, 0], amplitude * (1 - 2 * (column(x) % 2)), 0 * x[:, 0]], axis=1), eps
+    )
+    odd = 2 * 1.1 + 4 * (2.1 / math.sqrt(2) - 1)
+    n0 = odd + 2 * 0.05 + 2 * 0.05 + 2 * 1.1  # (+-2, 0) and (0, +-2) at 0.05, (0, +-1) at 1.1
+    expected = u0[interior, 1] * (1.0 - eps * 2.0 * odd / n0)
+    assert abs(2.0 * odd / n0 - 1.266) < 1e-3
+    assert np.allclose(u[interior, 1], expected, rtol=1e-5, atol=1e-9), np.abs(u[interior, 1] - expected).max()
+    assert np.all(u[:, 0] == 0.0)
+
+
+def test_still_tank_stays_still_with_the_filter():
+    speeds = {}
+    for eps in (0.0, 0.1):
+        scene, p = rise_tank(0.002, width=0.02, depth=0.06, time_step_max=2e-4, changes={"velocity_filter": eps})
+        solver = MPSSolver(scene, p, device="cpu")
+        speeds[eps] = []
+        for t in (0.05, 0.1, 0.15):
+            solver.advance_to(t)
+            snap = solver.snapshot()
+            speeds[eps].append(float(np.linalg.norm(snap["velocities"][snap["kinds"] == 0], axis=1).max()))
+    assert max(speeds[0.1]) < 1.0e-3, speeds
+    assert speeds[0.0][-1] > 0.02, speeds  # the scheme's own growth, which the filter removes
+
+
+def test_velocity_filter_is_validated():
+    with pytest.raises(ParameterError, match="velocity_filter"):
+        MPSParams(velocity_filter=-0.1)
