@@ -68,9 +68,9 @@ def scene_params(
     """boiling_params with what the nucleate boiling scene runs with (engineer C, docs/boiling.md): surface tension
     0.0589 N/m, contact angle 45 deg, negative gauge pressures kept on the free-surface rows (a bubble's concave
     surface) and clamped to 0 inside the liquid (clamp_interior_negative_pressure: the tension of thin liquid shot
-    particles apart and diverged the runs, docs/boiling.md "Session 8"), the liquid viscosity
-    raised viscosity_factor times, interface_release_time = release_time_ratio l0^2 / alpha (0: B's rule), and the
-    vapour of slivers cut off the bubble kept (bubble_keep_fragment_vapour)."""
+    particles apart and diverged the runs; docs/boiling.md, "The interior clamp as the scene's default"), the
+    liquid viscosity raised viscosity_factor times, interface_release_time = release_time_ratio l0^2 / alpha (0: B's
+    rule), and the vapour of slivers cut off the bubble kept (bubble_keep_fragment_vapour)."""
     base = boiling_params(spacing)
     alpha = base.thermal_conductivity / (base.density * base.specific_heat)
     c = dict(
