@@ -103,8 +103,10 @@ def filter_grid_velocity(
     positions_out: wp.array[wp.vec3],
     velocities_out: wp.array[wp.vec3],
 ):
-    """u_i += strength sum_j w_ij (u_j - u_i) / sum_j w_ij over the fluid neighbours within eq. 5's r_e, and
-    r_i += dt (that change), for fluid i (MPSParams.velocity_filter). The column-alternating mode of still water
+    """u_i += strength sum_j w_ij (u_j - u_i) / n0 over the fluid neighbours within eq. 5's r_e, and r_i += dt
+    (that change), for fluid i (MPSParams.velocity_filter). The pairs are antisymmetric and n0 is one constant, so the
+    fluid's momentum is kept exactly (normalised by each particle's own sum of w instead, a drop drifted at 1.2 cm/s
+    and a sessile drop flew off its wall). The column-alternating mode of still water
     leaves eq. 5's n unchanged to first order, so no pressure equation restores it (tools/projection_gain.py); this
     damps it by ~strength a step, a smooth flow of wavenumber k by ~strength (k l0)^2. Fluid neighbours only: the
     walls add no drag. positions_in and velocities_in are copies of the step's (a gather, not an update in place)."""
@@ -114,15 +116,12 @@ def filter_grid_velocity(
     xi = positions_in[i]
     ui = velocities_in[i]
     total = wp.vec3(0.0)
-    weights = float(0.0)
     for k in range(neighbor_counts[i]):
         j = neighbors[k, i]
         if kinds[j] == FLUID:
             w = weight(wp.length(positions_in[j] - xi), c.radius_number_density)
             if w > 0.0:
                 total += w * (velocities_in[j] - ui)
-                weights += w
-    if weights > 0.0:
-        du = total * (strength / weights)
-        velocities_out[i] = ui + du
-        positions_out[i] = xi + du * time_step[0]
+    du = total * (strength / c.n0_number_density)
+    velocities_out[i] = ui + du
+    positions_out[i] = xi + du * time_step[0]

@@ -77,3 +77,12 @@ def test_still_tank_stays_still_with_the_filter():
 def test_velocity_filter_is_validated():
     with pytest.raises(ParameterError, match="velocity_filter"):
         MPSParams(velocity_filter=-0.1)
+
+
+def test_filter_keeps_the_momentum():
+    # pairs w_ij (u_j - u_i) / n0 cancel in the sum over i: the total momentum is unchanged up to float32 rounding of
+    # ~450 velocities of order 1 (1e-6 relative), while the field itself changes by ~10 %
+    rng = np.random.default_rng(3)
+    _, u0, u, _ = _filtered(lambda x: rng.normal(size=(len(x), 3)) * [1.0, 1.0, 0.0], 0.1)
+    assert np.abs(u - u0).max() > 0.05
+    assert np.allclose(u.sum(axis=0), u0.sum(axis=0), atol=1e-6 * np.abs(u0).sum()), (u.sum(axis=0), u0.sum(axis=0))

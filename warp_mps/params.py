@@ -183,9 +183,10 @@ class MPSParams:
     """A of the particle shift dr_i = -A l0^2 grad(n)_i / n0 after each step (Fickian shifting of Lind et al.
     2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
     velocity_filter: float = 0.0
-    """EPS of a grid-scale velocity filter after each correction, u_i += EPS sum_j w (u_j - u_i) / sum_j w over the
-    fluid neighbours within eq. 5's r_e (kernels.correction.filter_grid_velocity); 0 = off. Session 8: the paper's
-    operator pair leaves still water under gravity a column-alternating mode of slightly negative gain (growing
+    """EPS of a grid-scale velocity filter after each correction, u_i += EPS sum_j w (u_j - u_i) / n0 over the fluid
+    neighbours within eq. 5's r_e (kernels.correction.filter_grid_velocity; momentum kept exactly); 0 = off.
+    Session 8: the paper's operator pair leaves still water under gravity a column-alternating mode of slightly
+    negative gain (growing
     ~3.7 % a step at relaxation 0.2, tools/projection_gain.py), which no density source restores. The filter damps
     it by ~EPS a step and a smooth flow of wavenumber k by ~EPS (k l0)^2 (an artificial viscosity of ~EPS l0^2 / dt
     at the grid scale)."""
