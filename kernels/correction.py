@@ -91,11 +91,33 @@ def apply_pressure_gradient(
 
 
 @wp.kernel
+def sum_fluid_weights(
+    c: MPSConstants,
+    positions: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    sums: wp.array[float],
+):
+    """sum_j w_ij over the fluid neighbours within eq. 5's r_e, for fluid i (filter_grid_velocity's normalisation)."""
+    i = wp.tid()
+    total = float(0.0)
+    if kinds[i] == FLUID:
+        xi = positions[i]
+        for k in range(neighbor_counts[i]):
+            j = neighbors[k, i]
+            if kinds[j] == FLUID:
+                total += weight(wp.length(positions[j] - xi), c.radius_number_density)
+    sums[i] = total
+
+
+@wp.kernel
 def filter_grid_velocity(
     c: MPSConstants,
     strength: float,
     positions_in: wp.array[wp.vec3],
     velocities_in: wp.array[wp.vec3],
+    sums: wp.array[float],
     kinds: wp.array[wp.int8],
     neighbors: wp.array2d[wp.int32],
     neighbor_counts: wp.array[wp.int32],
@@ -103,15 +125,15 @@ def filter_grid_velocity(
     positions_out: wp.array[wp.vec3],
     velocities_out: wp.array[wp.vec3],
 ):
-    """u_i += strength sum_j w_ij (u_j - u_i) / n0 over the fluid neighbours within eq. 5's r_e, and r_i += dt
-    (that change), for fluid i (MPSParams.velocity_filter). The pairs are antisymmetric and n0 is one constant, so the
-    fluid's momentum is kept exactly (normalised by each particle's own sum of w instead, a drop drifted at 1.2 cm/s
-    and a sessile drop flew off its wall). The column-alternating mode of still water
+    """u_i += strength sum_j w_ij (1 / S_i + 1 / S_j) / 2 (u_j - u_i) over the fluid neighbours within eq. 5's r_e
+    (S = sum_fluid_weights), and r_i += dt (that change), for fluid i (MPSParams.velocity_filter). The pair
+    coefficient is symmetric, so the fluid's momentum is kept exactly, and a surface particle (S < n0) is damped as
+    fully as an interior one (S = n0 there: the pair weight is w / n0). The column-alternating mode of still water
     leaves eq. 5's n unchanged to first order, so no pressure equation restores it (tools/projection_gain.py); this
     damps it by ~strength a step, a smooth flow of wavenumber k by ~strength (k l0)^2. Fluid neighbours only: the
     walls add no drag. positions_in and velocities_in are copies of the step's (a gather, not an update in place)."""
     i = wp.tid()
-    if kinds[i] != FLUID:
+    if kinds[i] != FLUID or sums[i] <= 0.0:
         return
     xi = positions_in[i]
     ui = velocities_in[i]
@@ -121,7 +143,7 @@ def filter_grid_velocity(
         if kinds[j] == FLUID:
             w = weight(wp.length(positions_in[j] - xi), c.radius_number_density)
             if w > 0.0:
-                total += w * (velocities_in[j] - ui)
-    du = total * (strength / c.n0_number_density)
+                total += (0.5 * w * (1.0 / sums[i] + 1.0 / sums[j])) * (velocities_in[j] - ui)
+    du = total * strength
     velocities_out[i] = ui + du
     positions_out[i] = xi + du * time_step[0]

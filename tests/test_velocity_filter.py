@@ -2,9 +2,10 @@
 docs/boiling.md "Where the still tank's motion is", docs/stability.md).
 
 References:
-* On a perfect lattice the filter's change is exact arithmetic on eq. 5's weights: u_i += EPS sum_j w (u_j - u_i) /
-  sum_j w. A uniform velocity is left alone (every difference is 0). A vertical velocity alternating from column to
-  column, +-U, changes by -EPS 2 U S_odd / n0, with S_odd the weights of the neighbours in the odd columns
+* On a perfect lattice the filter's change is exact arithmetic on eq. 5's weights: u_i += EPS sum_j w (1/S_i +
+  1/S_j)/2 (u_j - u_i), S the sum of w over the fluid neighbours (n0 two r_e deep inside a lattice). A uniform
+  velocity is left alone (every difference is 0). A vertical velocity alternating from column to column, +-U,
+  changes by -EPS 2 U S_odd / n0, with S_odd the weights of the neighbours in the odd columns
   ((+-1, 0): 2 x 1.1; (+-1, +-1): 4 x (2.1 / sqrt 2 - 1)) and n0 their sum with the even ones: a factor 1.266 EPS.
   The tolerance is float32's on sums of ~12 terms of order 1: 1e-5 relative.
 * Still water stays still: u = 0 exactly. The scheme's own column-alternating mode grows ~3.7 % a step in a still
@@ -37,7 +38,7 @@ def _filtered(velocity_of, eps):
     solver.velocities.assign(u0)
     solver._build_neighbors()
     solver._filter_grid_velocity()
-    interior = np.hypot(x[:, 0], x[:, 1]) < 9 * L0  # full neighbourhoods (r_e = 2.1 l0 inside the disc)
+    interior = np.hypot(x[:, 0], x[:, 1]) < 7 * L0  # full neighbourhoods two r_e = 2.1 l0 deep (S_i = S_j = n0)
     return x, u0, solver.velocities.numpy(), interior
 
 
@@ -80,7 +81,8 @@ def test_velocity_filter_is_validated():
 
 
 def test_filter_keeps_the_momentum():
-    # pairs w_ij (u_j - u_i) / n0 cancel in the sum over i: the total momentum is unchanged up to float32 rounding of
+    # the pair coefficients are symmetric, so the pairs cancel in the sum over i: the total momentum is unchanged up
+    # to float32 rounding of
     # ~450 velocities of order 1 (1e-6 relative), while the field itself changes by ~10 %
     rng = np.random.default_rng(3)
     _, u0, u, _ = _filtered(lambda x: rng.normal(size=(len(x), 3)) * [1.0, 1.0, 0.0], 0.1)

@@ -146,6 +146,7 @@ class MPSSolver:
         if params.velocity_filter > 0.0:  # copies the filter gathers from
             self._filter_velocities = wp.zeros_like(self.velocities)
             self._filter_positions = wp.zeros_like(self.positions)
+            self._filter_sums = wp.zeros(n, dtype=float, device=d)
         if params.pressure_source == "ecs":  # n^k, (Dn/Dt)^k of the error-compensating terms
             self._density_k = wp.zeros(n, dtype=float, device=d)
             self._rate_k = wp.zeros(n, dtype=float, device=d)
@@ -781,6 +782,13 @@ class MPSSolver:
         wp.copy(self._filter_velocities, self.velocities)
         wp.copy(self._filter_positions, self.positions)
         wp.launch(
+            K.sum_fluid_weights,
+            dim=self.particle_count,
+            inputs=[self.constants, self._filter_positions, self.kinds, self.neighbors, self.neighbor_counts],
+            outputs=[self._filter_sums],
+            device=self.device,
+        )
+        wp.launch(
             K.filter_grid_velocity,
             dim=self.particle_count,
             inputs=[
@@ -788,6 +796,7 @@ class MPSSolver:
                 float(self.params.velocity_filter),
                 self._filter_positions,
                 self._filter_velocities,
+                self._filter_sums,
                 self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
