@@ -187,10 +187,9 @@ class MPSParams:
     the fluid neighbours within eq. 5's r_e, S the sum of w (kernels.correction.filter_grid_velocity; momentum kept
     exactly, surface rows damped as the interior); 0 = off.
     Session 8: the paper's operator pair leaves still water under gravity a column-alternating mode of slightly
-    negative gain (growing
-    ~3.7 % a step at relaxation 0.2, tools/projection_gain.py), which no density source restores. The filter damps
-    it by ~EPS a step and a smooth flow of wavenumber k by ~EPS (k l0)^2 (an artificial viscosity of ~EPS l0^2 / dt
-    at the grid scale)."""
+    negative gain (growing ~3.7 % a step at relaxation 0.2, tools/projection_gain.py), which no density source
+    restores. The filter damps it by ~EPS a step and a smooth flow of wavenumber k by ~EPS (k l0)^2 (an artificial
+    viscosity of ~EPS l0^2 / dt at the grid scale)."""
     # -- issue 9 (engineer A): surface tension and contact angle (warp_mps.surface_tension, kernels.surface_tension).
     # Off at surface_tension = 0: nothing is allocated or launched. 2D only.
     surface_tension: float = 0.0
