@@ -94,19 +94,20 @@ def step(x, v, dt):
         np.logical_or.at(near, i[(r < RE_N) & surface[j]], True)
         deviation = np.where(near, np.maximum(deviation, 0.0), deviation)
     rhs = args.relaxation * RHO / dt**2 * deviation[unknown]
-    # eq. 6's gradient matrix over the unknown pressures (surface rows P = 0, dummies out): rows 2 per particle
-    sel = (r < RE_G) & (kinds[j] != 2) & (kinds[i] == 0)
-    gi, gj, gd, gr = i[sel], j[sel], d[sel], r[sel]
-    c = (2.0 / N0_G) * weight(gr, RE_G)[:, None] * gd / gr[:, None] ** 2  # per pair, times (P_j - P_i)
-    rows, cols, vals = [], [], []
-    for axis in (0, 1):
-        for who, sign in ((gj, 1.0), (gi, -1.0)):
-            keep = uidx[who] >= 0
-            rows.append(2 * gi[keep] + axis), cols.append(uidx[who][keep]), vals.append(sign * c[keep, axis])
-    Gm = sp.csr_matrix(
-        (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(2 * len(xs), len(rhs))
-    )
+    full = np.zeros(len(xs))
     if args.matrix == "exact":
+        # eq. 6's gradient matrix over the unknown pressures (surface rows P = 0, dummies out): rows 2 per particle
+        sel = (r < RE_G) & (kinds[j] != 2) & (kinds[i] == 0)
+        gi, gj, gd, gr = i[sel], j[sel], d[sel], r[sel]
+        c = (2.0 / N0_G) * weight(gr, RE_G)[:, None] * gd / gr[:, None] ** 2  # per pair, times (P_j - P_i)
+        rows, cols, vals = [], [], []
+        for axis in (0, 1):
+            for who, sign in ((gj, 1.0), (gi, -1.0)):
+                keep = uidx[who] >= 0
+                rows.append(2 * gi[keep] + axis), cols.append(uidx[who][keep]), vals.append(sign * c[keep, axis])
+        Gm = sp.csr_matrix(
+            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(2 * len(xs), len(rhs))
+        )
         # D: dn_i = sum_j w'(r) r_hat . (dx_j - dx_i) over the unknown rows, w' = -r_e / r^2; only fluid moves
         sel = (r < RE_N) & unknown[i]
         di, dj, dd, dr = i[sel], j[sel], d[sel], r[sel]
@@ -122,6 +123,7 @@ def step(x, v, dt):
         A = (Dm @ Gm).tocsc() / N0
         pressure = spla.spsolve(A, rhs)
         grad = (Gm @ pressure).reshape(-1, 2)
+        full[unknown] = pressure
     else:
         sel = (r < RE_L) & (kinds[j] != 2) & unknown[i]
         li, lj, lw = i[sel], j[sel], COEF * weight(r[sel], RE_L)
@@ -137,9 +139,7 @@ def step(x, v, dt):
             ),
             shape=(len(rhs), len(rhs)),
         )
-        pressure = np.maximum(spla.spsolve(A.tocsc(), rhs), 0.0)
-        full = np.zeros(len(xs))
-        full[unknown] = pressure
+        full[unknown] = np.maximum(spla.spsolve(A.tocsc(), rhs), 0.0)
         # the minimum pressure among i and its non-dummy neighbours within r_e (eq. 6, textbook)
         sel2 = (r < RE_G) & (kinds[j] != 2)
         pmin = full.copy()
@@ -148,7 +148,6 @@ def step(x, v, dt):
         contrib = ((full[j[s]] - pmin[i[s]]) * (2.0 / N0_G) * weight(r[s], RE_G) / r[s] ** 2)[:, None] * d[s]
         grad = np.zeros_like(xs)
         np.add.at(grad, i[s], contrib)
-        pressure = full[unknown]
     du = -dt / RHO * grad * fluid[:, None]
     if args.velocity_filter > 0.0:
         # a grid-scale velocity filter (XSPH-like): an alternating column mode is damped by ~EPS a step, a smooth
@@ -160,8 +159,6 @@ def step(x, v, dt):
         np.add.at(total, i[s], w[:, None] * (u[j[s]] - u[i[s]]))
         wsum = np.bincount(i[s], weights=w, minlength=len(u))
         du = du + args.velocity_filter * total / np.maximum(wsum, 1e-30)[:, None] * fluid[:, None]
-    full = np.zeros(len(xs))
-    full[unknown] = pressure
     return xs + du * dt, v + du, full, unknown
 
 
