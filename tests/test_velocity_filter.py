@@ -29,10 +29,10 @@ wp.config.log_level = wp.LOG_WARNING
 L0 = 1.0e-3
 
 
-def _filtered(velocity_of, eps):
+def _filtered(velocity_of, eps, device="cpu"):
     """A lattice disc of fluid (zero gravity, no walls) with velocities velocity_of(x); one filter pass."""
     p = MPSParams(particle_spacing=L0, velocity_filter=eps)
-    solver = MPSSolver(static_drop(p, 12 * L0), p, device="cpu")
+    solver = MPSSolver(static_drop(p, 12 * L0), p, device=device)
     x = solver.snapshot()["positions"]
     u0 = velocity_of(x).astype(np.float32)
     solver.velocities.assign(u0)
@@ -42,16 +42,16 @@ def _filtered(velocity_of, eps):
     return x, u0, solver.velocities.numpy(), interior
 
 
-def test_filter_leaves_a_uniform_flow_alone():
-    x, u0, u, _ = _filtered(lambda x: np.tile([0.3, -0.2, 0.0], (len(x), 1)), 0.1)
+def test_filter_leaves_a_uniform_flow_alone(device):
+    x, u0, u, _ = _filtered(lambda x: np.tile([0.3, -0.2, 0.0], (len(x), 1)), 0.1, device)
     assert np.array_equal(u, u0)
 
 
-def test_filter_damps_the_column_alternating_mode_by_its_lattice_factor():
+def test_filter_damps_the_column_alternating_mode_by_its_lattice_factor(device):
     eps, amplitude = 0.1, 0.01
     column = lambda x: np.floor(x[:, 0] / L0).astype(int)  # noqa: E731
     x, u0, u, interior = _filtered(
-        lambda x: np.stack([0 * x[:, 0], amplitude * (1 - 2 * (column(x) % 2)), 0 * x[:, 0]], axis=1), eps
+        lambda x: np.stack([0 * x[:, 0], amplitude * (1 - 2 * (column(x) % 2)), 0 * x[:, 0]], axis=1), eps, device
     )
     odd = 2 * 1.1 + 4 * (2.1 / math.sqrt(2) - 1)
     n0 = odd + 2 * 0.05 + 2 * 0.05 + 2 * 1.1  # (+-2, 0) and (0, +-2) at 0.05, (0, +-1) at 1.1
@@ -61,11 +61,11 @@ def test_filter_damps_the_column_alternating_mode_by_its_lattice_factor():
     assert np.all(u[:, 0] == 0.0)
 
 
-def test_still_tank_stays_still_with_the_filter():
+def test_still_tank_stays_still_with_the_filter(device):
     speeds = {}
     for eps in (0.0, 0.1):
         scene, p = rise_tank(0.002, width=0.02, depth=0.06, time_step_max=2e-4, changes={"velocity_filter": eps})
-        solver = MPSSolver(scene, p, device="cpu")
+        solver = MPSSolver(scene, p, device=device)
         speeds[eps] = []
         for t in (0.05, 0.1, 0.15):
             solver.advance_to(t)
@@ -80,11 +80,11 @@ def test_velocity_filter_is_validated():
         MPSParams(velocity_filter=-0.1)
 
 
-def test_filter_keeps_the_momentum():
+def test_filter_keeps_the_momentum(device):
     # the pair coefficients are symmetric, so the pairs cancel in the sum over i: the total momentum is unchanged up
     # to float32 rounding of
     # ~450 velocities of order 1 (1e-6 relative), while the field itself changes by ~10 %
     rng = np.random.default_rng(3)
-    _, u0, u, _ = _filtered(lambda x: rng.normal(size=(len(x), 3)) * [1.0, 1.0, 0.0], 0.1)
+    _, u0, u, _ = _filtered(lambda x: rng.normal(size=(len(x), 3)) * [1.0, 1.0, 0.0], 0.1, device)
     assert np.abs(u - u0).max() > 0.05
     assert np.allclose(u.sum(axis=0), u0.sum(axis=0), atol=1e-6 * np.abs(u0).sum()), (u.sum(axis=0), u0.sum(axis=0))
