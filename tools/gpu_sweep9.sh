@@ -4,10 +4,18 @@
 #   further arguments in BOIL_ARGS, e.g. "--contact-angle 20"),
 #   and each bubble rise of RISES (tools/bubble_rise.py; entries "name:args", args with ',' for ' ').
 # Every run stops itself at WALL_LIMIT s of wall time, keeping what it measured; results come back as
-# $OUT/boil<T>.pkl.gz (one per wall temperature), $OUT/rise.tar.gz (pickles and plots of the rises), $OUT/logs.txt.
+# $OUT/boil<T>.pkl.gz (one per wall temperature), $OUT/rise.tar.gz (pickles and plots of the rises; for each word W
+# of RISE_PACK, e.g. "s n", the rises whose name starts with W in $OUT/rise_W.tar.gz instead, as a file comes back up
+# to 16 MiB), $OUT/logs.txt. TESTS (test files of the checkout, e.g. "tests/test_velocity_filter.py"): their cuda
+# variants first, log in $OUT/pytest.log.
 set -uo pipefail
 source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/logs.txt"
+if [ -n "${TESTS:-}" ]; then
+  timeout "${T_TESTS:-150}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
+    $(for f in $TESTS; do echo "$R/$f"; done) -k cuda > "$OUT/pytest.log" 2>&1
+  echo "pytest rc=$?"; tail -4 "$OUT/pytest.log"
+fi
 mkdir -p /tmp/runs
 pids=()
 for T in ${WALLS:-108 110 112}; do
@@ -27,6 +35,9 @@ for pid in "${pids[@]}"; do wait "$pid"; done
 cd /tmp/runs
 for f in boil*.txt rise_*.txt; do [ -f "$f" ] && { echo "== $f"; grep -v "^ *$" "$f" | tail -40; }; done >> "$OUT/logs.txt"
 for f in boil*.pkl; do [ -f "$f" ] && gzip -c "$f" > "$OUT/$f.gz"; done
+for W in ${RISE_PACK:-}; do
+  ls rise_"$W"* > /dev/null 2>&1 && tar -czf "$OUT/rise_$W.tar.gz" rise_"$W"* && rm -r rise_"$W"*
+done
 ls rise_* > /dev/null 2>&1 && tar -czf "$OUT/rise.tar.gz" rise_*
 ls -la "$OUT" >> "$OUT/logs.txt"
 cat "$OUT/logs.txt"
