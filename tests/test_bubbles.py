@@ -10,7 +10,7 @@ import pytest
 import warp as wp
 
 from warp_mps import MPSParams, MPSSolver, build_scene
-from warp_mps.bubbles import find_voids, settled, with_bubbles
+from warp_mps.bubbles import find_voids, nose_radius, settled, with_bubbles
 
 wp.config.log_level = wp.LOG_WARNING
 
@@ -270,3 +270,22 @@ def test_bubble_grows_in_superheated_liquid_and_its_vapour_is_the_latent_heat_ta
     assert abs(vapour / expected - 1.0) < 1e-5, (vapour, expected)
     volume = sum(b.volume for b in vb.bubbles.values())
     assert volume > 2.0 * v0, volume / v0
+
+
+@pytest.mark.parametrize("radius_cells, tolerance", [(58, 0.06), (116, 0.02)])
+def test_nose_radius_of_a_lattice_cap(radius_cells, tolerance):
+    # Reference: a circular cap of radius R_nose (half-angle 50 deg over a flat base, the 2D cap bubble's shape)
+    # rasterised on unit cells, as the void raster does, at 10 x 10 offsets of the cap against the cells. The top
+    # faces sit 0-1 cell above the true edge; over the fitted chord (0.7 of the half-chord, 0.54 R_nose) the nose
+    # sags 0.144 R_nose, 8 / 17 cells at 58 / 116, so that scatter reads R_nose to a few % at 58 cells (about
+    # R_0 / l0 = 10 at cell = l0 / 2, R_nose ~ 2.9 R_0) and a third of that at 116. Over a 20 x 20 grid of offsets
+    # the worst reads are -4.7 / -1.6 %; the tolerances leave ~25 % on those.
+    angle = math.radians(50.0)
+    n = radius_cells + 3
+    i, j = np.meshgrid(np.arange(-n, n + 1), np.arange(-n, n + 1), indexing="ij")
+    for ox in np.arange(10) / 10:
+        for oy in np.arange(10) / 10:
+            x, y = i + 0.5 + ox, j + 0.5 + oy
+            inside = (x * x + y * y < radius_cells**2) & (y > radius_cells * math.cos(angle))
+            measured = nose_radius(np.stack([i[inside], j[inside]], axis=1), 1.0)
+            assert abs(measured / radius_cells - 1.0) < tolerance, (ox, oy, measured)

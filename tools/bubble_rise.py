@@ -71,14 +71,25 @@ if args.pickle:
         pickle.dump(dict(args=vars(args), run=run), f)
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
 t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]
-print("   t [s]   y_c [mm]   U [m/s]   R_nose [mm]   0.5 sqrt(g R_nose)   V_b / V_0   bubbles")
+print("   t [s]   y_c [mm]   U [m/s]   R_nose [mm]   0.5 sqrt(g R_nose)   V_b / V_0   bubbles   V_2 / V_b")
 for i in range(0, len(t), max(1, len(t) // 25)):
     ref = 0.5 * np.sqrt(9.81 * rn[i]) if np.isfinite(rn[i]) else np.nan
     print(
         f"  {t[i]:6.3f}   {y[i] * 1e3:7.2f}   {u[i]:7.4f}   {rn[i] * 1e3:8.2f}   {ref:10.4f}   "
-        f"{run['volume'][i] / run['volume'][0]:8.3f}   {run['count'][i]}"
+        f"{run['volume'][i] / run['volume'][0]:8.3f}   {run['count'][i]:7d}   "
+        f"{run['second_volume'][i] / run['volume'][i]:7.3f}"
     )
 w = run["window"]
+if w.any():
+    tw = t[w]
+    print(
+        f"window {tw[0]:.3f}-{tw[-1]:.3f} s (second half of the rise before a second void > 10 % of the bubble or the"
+        f" nose within 3 R_0 of the surface): mean U {run['rise_velocity']:.4f} m/s, median R_nose"
+        f" {run['mean_nose_radius'] * 1e3:.2f} mm ({np.isfinite(rn[w]).mean() * 100:.0f} % of steps fitted),"
+        f" 0.5 sqrt(g R_nose) = {run['reference']:.4f} m/s:"
+        f" U / reference = {run['rise_velocity'] / run['reference']:.3f};"
+        f" V_b / V_0 {run['volume'][w].mean() / run['volume'][0]:.3f}"
+    )
 split = t[np.argmax(run["count"] > 1)] if (run["count"] > 1).any() else t[-1]
 early = (t >= 0.01) & (t <= min(0.04, split))
 accel = 2.0 * np.polyfit(t[early], y[early], 2)[0] if early.sum() > 5 else float("nan")

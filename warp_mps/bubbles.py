@@ -471,21 +471,34 @@ def settled(scene, params: MPSParams, *, duration: float, device="cpu"):
     )
 
 
-def nose_radius(cells: np.ndarray, cell: float, fit_width: float) -> float:
-    """Radius of curvature [m] of a bubble's nose: a parabola y = a - (x - b)^2 / (2 R) fitted (least squares) to
-    the top edge of its void cells (2D; the highest void cell of each cell column) within fit_width of the
-    column of the highest point; nan when it is not convex there."""
+def nose_radius(cells: np.ndarray, cell: float, fit_fraction: float = 0.7) -> float:
+    """Radius of curvature [m] of a bubble's nose: a circle fitted (algebraic least squares, Kasa 1976) to the top
+    edge of its void cells (2D; the upper face of the highest void cell of each cell column) over the middle
+    fit_fraction of the void's width; nan when fewer than 4 columns are there or the edge is not convex (the
+    circle's centre not below it).
+
+    The fit must span a chord wide against the cell: a 2D cap bubble's nose radius is ~3 times its equivalent radius
+    R_0 (a circular cap of half-angle 50 deg over a flat base: R_nose = R_0 sqrt(pi / (0.873 - sin 50 cos 50)) =
+    2.9 R_0, half-chord 2.2 R_0), so over +-R_0 the nose sags only R_0 / 6 below its top, a few cells at R_0 / l0 = 5:
+    over +-0.7 of the half-chord the fit reads such a lattice cap to 2 % (tests/test_bubbles.py)."""
     ix, iy = cells[:, 0], cells[:, 1]
     cols = np.unique(ix)
     top = np.array([iy[ix == c].max() for c in cols])
-    xs, ys = (cols + 0.5) * cell, (top + 1.0) * cell  # the upper face of the top cell
-    x_top = xs[np.argmax(ys)] if len(xs) else 0.0
-    centre = 0.5 * (xs.min() + xs.max())
-    near = np.abs(xs - 0.5 * (x_top + centre)) <= fit_width
+    xs, ys = (cols + 0.5) * cell, (top + 1.0) * cell
+    if len(xs) == 0:
+        return float("nan")
+    half = 0.5 * (xs.max() - xs.min() + cell)
+    near = np.abs(xs - 0.5 * (xs.min() + xs.max())) <= fit_fraction * half
     if near.sum() < 4:
         return float("nan")
-    c2 = np.polyfit(xs[near], ys[near], 2)[0]
-    return float(-1.0 / (2.0 * c2)) if c2 < 0 else float("nan")
+    x, y = xs[near], ys[near]
+    # x^2 + y^2 + D x + E y + F = 0, linear in (D, E, F); centre (-D/2, -E/2)
+    a = np.stack([x, y, np.ones_like(x)], axis=1)
+    (d, e, f), *_ = np.linalg.lstsq(a, -(x * x + y * y), rcond=None)
+    yc = -0.5 * e
+    if not yc < y.max():
+        return float("nan")
+    return float(np.sqrt(max(0.25 * (d * d + e * e) - f, 0.0)))
 
 
 def rise_tank(spacing: float, *, width: float, depth: float, time_step_max: float, changes: dict | None = None):
@@ -516,6 +529,7 @@ def rise_run(
     outermost_surface_rows: bool = False,
     changes: dict | None = None,
     settle_with_surface_tension: bool = False,
+    major_split: float = 0.1,
     stop=None,
 ) -> dict:
     """A 2D bubble of `radius` [m] centred `height` above the bed of a still tank (width x depth) [m], water at
@@ -524,9 +538,10 @@ def rise_run(
     below ~0.5 (at l0 = 1 mm and 1 ms the settling run diverges).
 
     Returns histories (times, centroid, velocity = d y_c / dt by central differences of the largest bubble's
-    centroid, nose_radius, volume, count), the averaging window (the second half of the time before the nose
-    comes within 3 R of the surface or the bubble splits), rise_velocity and reference = 0.5 sqrt(g R_nose) over
-    it, steps, and `frames` snapshots (time, positions, kinds). surface_tension [N/m] (and outermost_surface_rows,
+    centroid, nose_radius, volume, count, second_volume = the second largest void's), the averaging window (the
+    second half of the time before the nose comes within 3 R of the surface or the second void exceeds major_split
+    of the largest), rise_velocity (mean) and reference = 0.5 sqrt(g R_nose) (R_nose the median) over it, steps,
+    and `frames` snapshots (time, positions, kinds). surface_tension [N/m] (and outermost_surface_rows,
     MPSParams) switch engineer A's surface tension on for the rise (docs/boiling.md); `changes`: further MPSParams
     fields for the rise (e.g. warp_mps.surface_tension.WATER_VISCOSITY_SETTINGS; issue 9, session 4).
     settle_with_surface_tension: the settling run too uses the rise's parameters (issue 9, session 5: the pair
@@ -542,7 +557,7 @@ def rise_run(
     scene = with_bubbles(scene, p, [((0.5 * width, height), radius)], surface_level=depth)
     solver = MPSSolver(scene, p, device=device)
     cell = p.bubble_cell_ratio * spacing
-    times, centroid, nose, volume, count, snaps = [], [], [], [], [], []
+    times, centroid, nose, volume, count, second, snaps = [], [], [], [], [], [], []
     frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
     steps = 0
     while solver.time < end_time - 1e-12:
@@ -554,9 +569,10 @@ def rise_run(
         big = max(bubbles.values(), key=lambda b: b.volume)
         times.append(solver.time)
         centroid.append(big.centroid[:2].copy())
-        nose.append(nose_radius(big.cells, cell, 0.5 * radius))
+        nose.append(nose_radius(big.cells, cell))
         volume.append(big.volume)
         count.append(len(bubbles))
+        second.append(sorted(b.volume for b in bubbles.values())[-2] if len(bubbles) > 1 else 0.0)
         if frame_times and solver.time >= frame_times[0] - 1e-12:
             frame_times.pop(0)
             snap = solver.snapshot()
@@ -564,16 +580,17 @@ def rise_run(
         if stop is not None and stop():
             break
     times, centroid = np.array(times), np.array(centroid)
-    nose, volume, count = np.array(nose), np.array(volume), np.array(count)
+    nose, volume, count, second = np.array(nose), np.array(volume), np.array(count), np.array(second)
     velocity = np.gradient(centroid[:, 1], times) if len(times) > 2 else np.zeros(len(times))
-    # the rise before the nose nears the surface (3 R) or the bubble splits
+    # the rise before the nose nears the surface (3 R) or the bubble splits: into voids of which the second is more
+    # than `major_split` of the largest (a shed satellite of a few particles' size does not end the main bubble's rise)
     top = centroid[:, 1] + radius
-    ok = (top < depth - 3.0 * radius) & (count == 1)
+    ok = (top < depth - 3.0 * radius) & (second <= major_split * volume)
     end = int(np.argmin(ok)) if not ok.all() else len(ok)
     window = np.zeros(len(times), bool)
     window[end // 2 : end] = True
     finite = window & np.isfinite(nose)
-    mean_nose = float(np.mean(nose[finite])) if finite.any() else float("nan")
+    mean_nose = float(np.median(nose[finite])) if finite.any() else float("nan")
     return {
         "times": times,
         "centroid": centroid,
@@ -581,6 +598,7 @@ def rise_run(
         "nose_radius": nose,
         "volume": volume,
         "count": count,
+        "second_volume": second,
         "window": window,
         "rise_velocity": float(np.mean(velocity[window])) if window.any() else float("nan"),
         "mean_nose_radius": mean_nose,
