@@ -7,15 +7,10 @@
 # $OUT/boil<T>.pkl.gz (one per wall temperature), $OUT/rise.tar.gz (pickles and plots of the rises; for each word W
 # of RISE_PACK, e.g. "s n", the rises whose name starts with W in $OUT/rise_W.tar.gz instead, as a file comes back up
 # to 16 MiB), $OUT/logs.txt. TESTS (test files of the checkout, e.g. "tests/test_velocity_filter.py"): their cuda
-# variants first, log in $OUT/pytest.log.
+# variants, side by side with the runs, log in $OUT/pytest.log.
 set -uo pipefail
 source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/logs.txt"
-if [ -n "${TESTS:-}" ]; then
-  timeout "${T_TESTS:-150}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
-    $(for f in $TESTS; do echo "$R/$f"; done) -k cuda > "$OUT/pytest.log" 2>&1
-  echo "pytest rc=$?"; tail -4 "$OUT/pytest.log"
-fi
 mkdir -p /tmp/runs
 pids=()
 for T in ${WALLS:-108 110 112}; do
@@ -31,7 +26,13 @@ for entry in ${RISES:-}; do
     --pickle "/tmp/runs/rise_$name.pkl" --out "/tmp/runs/rise_$name" > "/tmp/runs/rise_$name.txt" 2>&1 &
   pids+=($!)
 done
+if [ -n "${TESTS:-}" ]; then  # side by side with the runs
+  timeout "${T_TESTS:-300}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
+    $(for f in $TESTS; do echo "$R/$f"; done) -k cuda > "$OUT/pytest.log" 2>&1 &
+  pids+=($!)
+fi
 for pid in "${pids[@]}"; do wait "$pid"; done
+[ -f "$OUT/pytest.log" ] && tail -4 "$OUT/pytest.log" | tee -a "$OUT/logs.txt"
 cd /tmp/runs
 for f in boil*.txt rise_*.txt; do [ -f "$f" ] && { echo "== $f"; grep -v "^ *$" "$f" | tail -40; }; done >> "$OUT/logs.txt"
 for f in boil*.pkl; do [ -f "$f" ] && gzip -c "$f" > "$OUT/$f.gz"; done

@@ -307,6 +307,9 @@ def build_parser() -> argparse.ArgumentParser:
     val.add_argument("--still-water-resolution", type=int, default=20, help="h / l0")
     val.add_argument("--out", default="docs/validation", help="folder for CSV, JSON and PNG")
     val.add_argument("--assets", default=None, help="folder of the reference CSVs (default: the checkout's assets/)")
+    val.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field for every run (e.g. an opt-in)"
+    )
     return parser
 
 

@@ -20,17 +20,25 @@ def validate(args) -> int:
     from tqdm import tqdm
 
     from .analysis import load_reference
+    from .cli import parse_param_options
+    from .params import MPSParams
     from .validation import run_dam_break, run_still_water
 
     wp.config.log_level = wp.LOG_WARNING
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    report = {"device": None, "dam_break": [], "still_water": None}
+    changes = parse_param_options(getattr(args, "set", None) or [])
+    params = MPSParams().replace(**changes) if changes else None  # None: each run's own defaults
+    report = {"device": None, "params_set": changes, "dam_break": [], "still_water": None}
     fig, (ax_z, ax_h) = plt.subplots(1, 2, figsize=(11, 4.2))
     for res in args.resolutions:
         with tqdm(total=1.0, desc=f"dam break a/l0={res}", bar_format="{l_bar}{bar}| {elapsed}<{remaining}") as bar:
             r = run_dam_break(
-                res, device=args.device, assets=args.assets, progress=lambda f, bar=bar: bar.update(f - bar.n)
+                res,
+                device=args.device,
+                assets=args.assets,
+                params=params,
+                progress=lambda f, bar=bar: bar.update(f - bar.n),
             )
         report["device"] = r.device
         row = {
@@ -72,7 +80,7 @@ def validate(args) -> int:
     fig.tight_layout()
     fig.savefig(out / "dam_break_front.png", dpi=110)
 
-    sw = run_still_water(args.still_water_resolution, device=args.device)
+    sw = run_still_water(args.still_water_resolution, device=args.device, params=params)
     report["still_water"] = {
         "h_over_l0": sw.resolution,
         "slope_ratio": sw.slope_ratio,
