@@ -17,9 +17,14 @@ the hydrostatic pressure, ~dt^2 g / l0 a step) is left out.
 
     PYTHONPATH=$PWD python tools/projection_gain.py --width 20 --depth 40
     PYTHONPATH=$PWD python tools/projection_gain.py --width 20 --depth 40 --lid --radius-laplacian 2.1
+    PYTHONPATH=$PWD python tools/projection_gain.py --width 20 --depth 40 --velocity-filter 0.1 [--filter-order 2]
+
+With --velocity-filter it also prints the largest |lambda| of the whole linearised step (projection, then the
+velocity filter M = I + EPS L, or I - EPS L^2 at order 2), and the share a step M takes of a smooth flow.
 """
 
 import argparse
+from types import SimpleNamespace
 
 import matplotlib
 import numpy as np
@@ -44,6 +49,19 @@ parser.add_argument(
     metavar="EPS",
     help="eq. 10's matrix D G / n0 + EPS A (the divergence of the gradient applied, plus EPS of eq. 8's), not A",
 )
+parser.add_argument(
+    "--velocity-filter",
+    type=float,
+    default=0.0,
+    metavar="EPS",
+    help="also the whole step's growth with MPSParams.velocity_filter = EPS (the step's 4 nf x 4 nf matrix)",
+)
+parser.add_argument(
+    "--filter-order", type=int, default=1, choices=(1, 2), help="MPSParams.velocity_filter_order: EPS L or -EPS L^2"
+)
+parser.add_argument(
+    "--lattice", choices=("square", "triangular"), default="square", help="the particles' arrangement (walls too)"
+)
 parser.add_argument("--png", default="", help="plot of the worst mode")
 args = parser.parse_args()
 
@@ -54,20 +72,53 @@ layers = int(np.ceil(max(RE_N, RE_G, RE_L)))
 
 # lattice: fluid, then walls (kind 1 the first layer, 2 the dummies) on the sides, the bed and (--lid) the top
 cells, kinds = [], []
-for ix in range(-layers, args.width + layers):
-    for iy in range(-layers, args.depth + (layers if args.lid else layers + 2)):
-        inside_x, inside_y = 0 <= ix < args.width, 0 <= iy < args.depth
-        if inside_x and inside_y:
-            cells.append((ix, iy)), kinds.append(0)
-            continue
-        if args.lid:
-            out = max(-ix - 1, ix - args.width, -iy - 1, iy - args.depth)
-        else:
-            if inside_x and iy >= args.depth:
-                continue  # open above the water
-            out = max(-ix - 1, ix - args.width, -iy - 1)
-        cells.append((ix, iy)), kinds.append(1 if out == 0 else 2)
-x = np.array(cells, float) + 0.5
+if args.lattice == "square":
+    for ix in range(-layers, args.width + layers):
+        for iy in range(-layers, args.depth + (layers if args.lid else layers + 2)):
+            inside_x, inside_y = 0 <= ix < args.width, 0 <= iy < args.depth
+            if inside_x and inside_y:
+                cells.append((ix + 0.5, iy + 0.5)), kinds.append(0)
+                continue
+            if args.lid:
+                out = max(-ix - 1, ix - args.width, -iy - 1, iy - args.depth)
+            else:
+                if inside_x and iy >= args.depth:
+                    continue  # open above the water
+                out = max(-ix - 1, ix - args.width, -iy - 1)
+            cells.append((ix + 0.5, iy + 0.5)), kinds.append(1 if out == 0 else 2)
+else:  # triangular: the same area per particle (l0^2), rows a sqrt(3)/2 apart, every other row offset a/2
+    a = np.sqrt(2.0 / np.sqrt(3.0))
+    hy = 0.5 * np.sqrt(3.0) * a
+    for jy in range(-int(layers / hy) - 2, int((args.depth + layers + 2) / hy) + 2):
+        yy = (jy + 0.5) * hy
+        for ix in range(-int(layers / a) - 2, int((args.width + layers) / a) + 2):
+            xx = (ix + 0.5 + 0.5 * (jy % 2)) * a
+            inside_x, inside_y = 0 <= xx < args.width, 0 <= yy < args.depth
+            if inside_x and inside_y:
+                cells.append((xx, yy)), kinds.append(0)
+                continue
+            if not args.lid and inside_x and yy >= args.depth:
+                continue
+            out = max(-xx, xx - args.width, -yy, yy - args.depth if args.lid else -1.0)  # [l0] outside the fluid
+            if out <= layers:
+                cells.append((xx, yy)), kinds.append(1 if out < 1.0 else 2)
+    # eqs. 5-9's constants on this lattice (the square one's are lattice_constants')
+    grid = np.array([((i + 0.5 * (j % 2)) * a, j * hy) for i in range(-6, 7) for j in range(-6, 7)])
+    grid = grid - grid[np.argmin(np.linalg.norm(grid, axis=1))]
+    rr0 = np.linalg.norm(grid, axis=1)
+    rr0 = rr0[rr0 > 1e-9]
+
+    def _sums(re):
+        w = np.where(rr0 < re, re / rr0 - 1.0, 0.0)
+        return w.sum(), (w * rr0**2).sum() / w.sum()
+
+    lat = SimpleNamespace(
+        n0_number_density=_sums(RE_N)[0],
+        n0_gradient=_sums(RE_G)[0],
+        n0_laplacian=_sums(RE_L)[0],
+        lambda_laplacian=_sums(RE_L)[1],
+    )
+x = np.array(cells, float)
 kinds = np.array(kinds)
 tree = cKDTree(x)
 pairs = tree.query_pairs(max(RE_N, RE_G, RE_L) + 1e-9, output_type="ndarray")
@@ -137,6 +188,7 @@ if args.consistent is not None:  # an exact projection of the applied gradient, 
 K = args.relaxation * G @ np.linalg.solve(A, D) / lat.n0_number_density
 kappa, modes = np.linalg.eig(K)
 worst = int(np.argmin(kappa.real))
+xf = x[fluid]
 k = kappa[worst]
 grow = abs((1 - k / 2) + np.sqrt(k * k / 4 - k))
 print(
@@ -145,8 +197,34 @@ print(
 )
 print(f"gains: real part {kappa.real.min():+.4g} .. {kappa.real.max():+.4g}; {int((kappa.real < -1e-9).sum())} below 0")
 print(f"worst gain {k:.4g}: |lambda| = {grow:.5f} a step")
+if args.velocity_filter > 0.0:
+    # the filter's matrix on the fluid's velocities (kernels.correction.filter_grid_velocity): (L u)_i =
+    # sum_j w (1/S_i + 1/S_j) / 2 (u_j - u_i) over the fluid neighbours, S the sum of w; M = I + EPS L or I - EPS L^2
+    ff = (r < RE_N) & (fpos[i_] >= 0) & (fpos[j_] >= 0)
+    fi, fj, fw = fpos[i_[ff]], fpos[j_[ff]], weight(r[ff], RE_N)
+    S = np.bincount(fi, weights=fw, minlength=nf)
+    C = np.zeros((nf, nf))
+    np.add.at(C, (fi, fj), 0.5 * fw * (1.0 / S[fi] + 1.0 / S[fj]))
+    L1 = C - np.diag(C.sum(axis=1))
+    L = np.kron(L1, np.eye(2))  # the same on both velocity components
+    I2 = np.eye(2 * nf)
+    M = I2 + args.velocity_filter * L if args.filter_order == 1 else I2 - args.velocity_filter * L @ L
+
+    def step_growth(M):
+        # state (z_n, v_n = z_n - z_{n-1}): z' = (I - K)(z + v), v' = M (z' - z), z'' = z + v'
+        T = np.block([[I2 - M @ K, M @ (I2 - K)], [-M @ K, M @ (I2 - K)]])
+        return float(np.abs(np.linalg.eigvals(T)).max())
+
+    print(
+        f"whole step, largest |lambda|: {step_growth(I2):.5f} without the filter, {step_growth(M):.5f} with "
+        f"velocity_filter {args.velocity_filter} (order {args.filter_order})"
+    )
+    # what the filter does to a smooth flow: a vertical velocity sin(k x) across the tank, a step's loss
+    for wavelength in (4, 8, 16, 32):
+        u = np.zeros(2 * nf)
+        u[1::2] = np.sin(2 * np.pi * xf[:, 0] / wavelength)
+        print(f"  sin(2 pi x / {wavelength} l0): the filter takes {1 - (u @ M @ u) / (u @ u):.3e} of it a step")
 mode = modes[:, worst].real.reshape(-1, 2)
-xf = x[fluid]
 parity = 1 - 2 * (np.floor(xf[:, 0]).astype(int) % 2)
 row_half = np.floor(xf[:, 1]).astype(int) * 2 + (xf[:, 0] > 0.5 * args.width)  # as tools/still_tank_pressure.py
 alt = np.abs(np.bincount(row_half, weights=mode[:, 1] * parity)).sum()
