@@ -8,7 +8,13 @@ from .boiling import remove_escaped_fluid  # issue 9 (engineer C)
 from .bubbles import apply_pressure_gradient_gas, rasterise_void_distance  # issue 9
 from .collision import apply_collisions
 from .constants import DUMMY, FLUID, WALL, MPSConstants
-from .correction import apply_pressure_gradient, filter_grid_velocity, sum_fluid_weights
+from .correction import (
+    apply_pressure_gradient,
+    apply_velocity_filter,
+    filter_grid_velocity,
+    filter_laplacian,
+    sum_fluid_weights,
+)
 from .density import compute_number_density, detect_free_surface
 from .diagnostics import reduce_step_health
 from .dirichlet import count_dirichlet_rows, pin_pressure_reference
@@ -121,6 +127,8 @@ __all__ = [
     "apply_pressure_gradient_cmps",
     "apply_pressure_gradient",
     "filter_grid_velocity",  # session 8
+    "filter_laplacian",  # session 9: the order-2 filter
+    "apply_velocity_filter",
     "sum_fluid_weights",
     "apply_surface_pressure",
     "apply_viscosity_and_gravity",

@@ -147,3 +147,53 @@ def filter_grid_velocity(
     du = total * strength
     velocities_out[i] = ui + du
     positions_out[i] = xi + du * time_step[0]
+
+
+@wp.kernel
+def filter_laplacian(
+    c: MPSConstants,
+    positions: wp.array[wp.vec3],
+    values: wp.array[wp.vec3],
+    sums: wp.array[float],
+    kinds: wp.array[wp.int8],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    out: wp.array[wp.vec3],
+):
+    """(L v)_i = sum_j w_ij (1 / S_i + 1 / S_j) / 2 (v_j - v_i) over the fluid neighbours within eq. 5's r_e, for
+    fluid i (0 elsewhere): filter_grid_velocity's change per unit strength, as a field, so that the order-2 filter
+    (MPSParams.velocity_filter_order) can apply it twice. Its pair coefficients are symmetric, so sum_i (L v)_i = 0
+    for any v: L L keeps the momentum too."""
+    i = wp.tid()
+    total = wp.vec3(0.0)
+    if kinds[i] == FLUID and sums[i] > 0.0:
+        xi = positions[i]
+        vi = values[i]
+        for k in range(neighbor_counts[i]):
+            j = neighbors[k, i]
+            if kinds[j] == FLUID:
+                w = weight(wp.length(positions[j] - xi), c.radius_number_density)
+                if w > 0.0:
+                    total += (0.5 * w * (1.0 / sums[i] + 1.0 / sums[j])) * (values[j] - vi)
+    out[i] = total
+
+
+@wp.kernel
+def apply_velocity_filter(
+    strength: float,
+    positions_in: wp.array[wp.vec3],
+    velocities_in: wp.array[wp.vec3],
+    change: wp.array[wp.vec3],
+    kinds: wp.array[wp.int8],
+    time_step: wp.array[float],
+    positions_out: wp.array[wp.vec3],
+    velocities_out: wp.array[wp.vec3],
+):
+    """u_i = u_i + strength change_i, r_i += dt strength change_i, for fluid i (the order-2 filter: change = L L u,
+    strength = -EPS; a smooth flow of wavenumber k loses ~EPS (k l0)^4 a step instead of the order 1's EPS (k l0)^2)."""
+    i = wp.tid()
+    if kinds[i] != FLUID:
+        return
+    du = change[i] * strength
+    velocities_out[i] = velocities_in[i] + du
+    positions_out[i] = positions_in[i] + du * time_step[0]

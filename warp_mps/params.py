@@ -190,6 +190,10 @@ class MPSParams:
     negative gain (growing ~3.7 % a step at relaxation 0.2, tools/projection_gain.py), which no density source
     restores. The filter damps it by ~EPS a step and a smooth flow of wavenumber k by ~EPS (k l0)^2 (an artificial
     viscosity of ~EPS l0^2 / dt at the grid scale)."""
+    velocity_filter_order: int = 1
+    """1: the filter above, u += EPS L u; 2: u -= EPS L (L u), L the same pair operator (a hyperviscosity). Session 9:
+    on a still lattice tank (tools/projection_gain.py) order 2 at EPS 0.3 damps the column-alternating mode as order 1
+    at 0.3 does, and takes ~10x less of a smooth flow (4e-4 against 5e-3 a step at a wavelength of 32 l0)."""
     # -- issue 9 (engineer A): surface tension and contact angle (warp_mps.surface_tension, kernels.surface_tension).
     # Off at surface_tension = 0: nothing is allocated or launched. 2D only.
     surface_tension: float = 0.0
@@ -336,6 +340,8 @@ class MPSParams:
         _check_range("mixed_source_weight", self.mixed_source_weight, 0.0, 1.0)
         _check_range("particle_shifting", self.particle_shifting, 0.0, 10.0)
         _check_range("velocity_filter", self.velocity_filter, 0.0, 0.5)
+        if self.velocity_filter_order not in (1, 2):
+            raise ParameterError(f"velocity_filter_order must be 1 or 2, got {self.velocity_filter_order!r}")
         if self.higher_order_laplacian and self.dim != 2:
             raise ParameterError(
                 f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "

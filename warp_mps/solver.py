@@ -147,6 +147,9 @@ class MPSSolver:
             self._filter_velocities = wp.zeros_like(self.velocities)
             self._filter_positions = wp.zeros_like(self.positions)
             self._filter_sums = wp.zeros(n, dtype=float, device=d)
+            if params.velocity_filter_order == 2:  # L u, then L L u
+                self._filter_lap1 = wp.zeros_like(self.velocities)
+                self._filter_lap2 = wp.zeros_like(self.velocities)
         if params.pressure_source == "ecs":  # n^k, (Dn/Dt)^k of the error-compensating terms
             self._density_k = wp.zeros(n, dtype=float, device=d)
             self._rate_k = wp.zeros(n, dtype=float, device=d)
@@ -788,6 +791,9 @@ class MPSSolver:
             outputs=[self._filter_sums],
             device=self.device,
         )
+        if self.params.velocity_filter_order == 2:
+            self._filter_grid_velocity_order2()
+            return
         wp.launch(
             K.filter_grid_velocity,
             dim=self.particle_count,
@@ -800,6 +806,32 @@ class MPSSolver:
                 self.kinds,
                 self.neighbors,
                 self.neighbor_counts,
+                self._time_step,
+            ],
+            outputs=[self.positions, self.velocities],
+            device=self.device,
+        )
+
+    def _filter_grid_velocity_order2(self) -> None:
+        """u -= EPS L (L u) (MPSParams.velocity_filter_order = 2), from the copies _filter_grid_velocity made."""
+        common = [self._filter_sums, self.kinds, self.neighbors, self.neighbor_counts]
+        for values, out in ((self._filter_velocities, self._filter_lap1), (self._filter_lap1, self._filter_lap2)):
+            wp.launch(
+                K.filter_laplacian,
+                dim=self.particle_count,
+                inputs=[self.constants, self._filter_positions, values, *common],
+                outputs=[out],
+                device=self.device,
+            )
+        wp.launch(
+            K.apply_velocity_filter,
+            dim=self.particle_count,
+            inputs=[
+                -float(self.params.velocity_filter),
+                self._filter_positions,
+                self._filter_velocities,
+                self._filter_lap2,
+                self.kinds,
                 self._time_step,
             ],
             outputs=[self.positions, self.velocities],
