@@ -189,7 +189,10 @@ class MPSParams:
     Session 8: the paper's operator pair leaves still water under gravity a column-alternating mode of slightly
     negative gain (growing ~3.7 % a step at relaxation 0.2, tools/projection_gain.py), which no density source
     restores. The filter damps it by ~EPS a step and a smooth flow of wavenumber k by ~EPS (k l0)^2 (an artificial
-    viscosity of ~EPS l0^2 / dt at the grid scale)."""
+    viscosity of ~EPS l0^2 / dt at the grid scale).
+    Session 9 (docs/stability.md): for still or slow scenes only. It quiets still water (pressure scatter 12.5 -> 2 %)
+    but a sloshing wave runs 18-23 % fast with it and the dam break's column drains late; and damping cannot make
+    the mode neutral (a creep of 0.1-0.8 % a step remains in the linearised step)."""
     velocity_filter_order: int = 1
     """1: the filter above, u += EPS L u; 2: u -= EPS L (L u), L the same pair operator (a hyperviscosity). Session 9:
     on a still lattice tank (tools/projection_gain.py) order 2 at EPS 0.3 damps the column-alternating mode as order 1
