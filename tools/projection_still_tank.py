@@ -23,6 +23,15 @@ from warp_mps.params import MPSParams, lattice_constants
 
 parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
 parser.add_argument("--matrix", choices=("laplacian", "exact"), default="laplacian")
+parser.add_argument(
+    "--gradient",
+    choices=("paper", "adjoint", "adjoint-walls"),
+    default="paper",
+    help="with --matrix laplacian: eq. 6 with the minimum pressure (paper), or c D^T P, the adjoint of eq. 5's "
+    "density response (sum_j (P_i + P_j) r_e r_ij / r^3, dummies and surface rows at P_j = 0; c = d / sum r_e / r "
+    "on the lattice), for which the linearised projection has no negative gain; adjoint-walls: the same sum with each "
+    "dummy at its nearest wall row's P (the hydrostatic balance at the walls; no longer exactly the adjoint)",
+)
 parser.add_argument("--width", type=int, default=20)
 parser.add_argument("--depth", type=int, default=75)
 parser.add_argument("--dt", type=float, default=2.0e-4)
@@ -73,6 +82,29 @@ def weight(r, re):
     return np.where(r < re, re / np.maximum(r, 1e-12) - 1.0, 0.0)
 
 
+def density_response(i, j, d, r, unknown, uidx, nu, n):
+    """D: dn_i = sum_j w'(r) r_hat . (dx_j - dx_i) over the unknown rows, w' = -r_e / r^2; only fluid moves."""
+    sel = (r < RE_N) & unknown[i]
+    di, dj, dd, dr = i[sel], j[sel], d[sel], r[sel]
+    g = (-RE_N / dr**2)[:, None] * dd / dr[:, None]
+    rows, cols, vals = [], [], []
+    for axis in (0, 1):
+        for who, sign in ((dj, 1.0), (di, -1.0)):
+            keep = kinds[who] == 0
+            rows.append(uidx[di][keep]), cols.append(2 * who[keep] + axis), vals.append(sign * g[keep, axis])
+    return sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(nu, 2 * n))
+
+
+# c of the adjoint gradient: c D^T P is exact for a linear P on the lattice, c = d / sum_j r_e / r_j
+_lattice = np.array([(a, b) for a in range(-3, 4) for b in range(-3, 4) if (a, b) != (0, 0)], float)
+_lr = np.linalg.norm(_lattice, axis=1)
+ADJOINT_C = 2.0 / np.where(_lr < RE_N / L0, (RE_N / L0) / _lr, 0.0).sum()
+
+
+DUMMY = np.flatnonzero(kinds == 2)
+NEAREST_WALL = np.flatnonzero(kinds == 1)[cKDTree(x[kinds == 1]).query(x[DUMMY])[1]]
+
+
 def step(x, v, dt):
     v = v.copy()
     v[fluid, 1] -= G_ACC * dt
@@ -108,18 +140,7 @@ def step(x, v, dt):
         Gm = sp.csr_matrix(
             (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(2 * len(xs), len(rhs))
         )
-        # D: dn_i = sum_j w'(r) r_hat . (dx_j - dx_i) over the unknown rows, w' = -r_e / r^2; only fluid moves
-        sel = (r < RE_N) & unknown[i]
-        di, dj, dd, dr = i[sel], j[sel], d[sel], r[sel]
-        g = (-RE_N / dr**2)[:, None] * dd / dr[:, None]
-        rows, cols, vals = [], [], []
-        for axis in (0, 1):
-            for who, sign in ((dj, 1.0), (di, -1.0)):
-                keep = kinds[who] == 0
-                rows.append(uidx[di][keep]), cols.append(2 * who[keep] + axis), vals.append(sign * g[keep, axis])
-        Dm = sp.csr_matrix(
-            (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(len(rhs), 2 * len(xs))
-        )
+        Dm = density_response(i, j, d, r, unknown, uidx, len(rhs), len(xs))
         A = (Dm @ Gm).tocsc() / N0
         pressure = spla.spsolve(A, rhs)
         grad = (Gm @ pressure).reshape(-1, 2)
@@ -140,14 +161,25 @@ def step(x, v, dt):
             shape=(len(rhs), len(rhs)),
         )
         full[unknown] = np.maximum(spla.spsolve(A.tocsc(), rhs), 0.0)
-        # the minimum pressure among i and its non-dummy neighbours within r_e (eq. 6, textbook)
-        sel2 = (r < RE_G) & (kinds[j] != 2)
-        pmin = full.copy()
-        np.minimum.at(pmin, i[sel2], full[j[sel2]])
-        s = (r < RE_G) & (kinds[j] != 2) & (kinds[i] == 0)
-        contrib = ((full[j[s]] - pmin[i[s]]) * (2.0 / N0_G) * weight(r[s], RE_G) / r[s] ** 2)[:, None] * d[s]
-        grad = np.zeros_like(xs)
-        np.add.at(grad, i[s], contrib)
+        if args.gradient == "adjoint":
+            grad = ADJOINT_C * (density_response(i, j, d, r, unknown, uidx, len(rhs), len(xs)).T @ full[unknown])
+            grad = grad.reshape(-1, 2)
+        elif args.gradient == "adjoint-walls":
+            ptilde = full.copy()
+            ptilde[DUMMY] = full[NEAREST_WALL]
+            s = (r < RE_N) & (kinds[i] == 0)
+            pair = (full[i[s]] + ptilde[j[s]]) * RE_N / r[s] ** 3
+            grad = np.zeros_like(xs)
+            np.add.at(grad, i[s], ADJOINT_C * pair[:, None] * d[s])
+        else:
+            # the minimum pressure among i and its non-dummy neighbours within r_e (eq. 6, textbook)
+            sel2 = (r < RE_G) & (kinds[j] != 2)
+            pmin = full.copy()
+            np.minimum.at(pmin, i[sel2], full[j[sel2]])
+            s = (r < RE_G) & (kinds[j] != 2) & (kinds[i] == 0)
+            contrib = ((full[j[s]] - pmin[i[s]]) * (2.0 / N0_G) * weight(r[s], RE_G) / r[s] ** 2)[:, None] * d[s]
+            grad = np.zeros_like(xs)
+            np.add.at(grad, i[s], contrib)
     du = -dt / RHO * grad * fluid[:, None]
     if args.velocity_filter > 0.0:
         # a grid-scale velocity filter (XSPH-like): an alternating column mode is damped by ~EPS a step, a smooth
@@ -165,7 +197,8 @@ def step(x, v, dt):
 t, k = 0.0, 0
 start = time.perf_counter()
 print(
-    f"{args.matrix}: {fluid.sum()} fluid, {len(x)} particles, dt {args.dt} s, relaxation {args.relaxation}, "
+    f"{args.matrix} ({args.gradient} gradient): {fluid.sum()} fluid, {len(x)} particles, dt {args.dt} s, "
+    f"relaxation {args.relaxation}, "
     f"surface deficit {args.surface_deficit}, velocity filter {args.velocity_filter}"
 )
 while t < args.end_time - 1e-12:
