@@ -216,6 +216,7 @@ BAD_PARAMS = {
     "cmps_gradient": ("yes", "cmps_gradient = 'yes': allowed values are True, False"),
     "particle_shifting": (11.0, "particle_shifting = 11.0: allowed range is [0, 10]"),
     "velocity_filter": (0.6, "velocity_filter = 0.6: allowed range is [0, 0.5]"),  # session 8
+    "velocity_filter_order": (3, "velocity_filter_order = 3: allowed values are 1, 2"),  # session 9
     # issue 9 (engineer A): surface tension and contact angle
     "surface_tension": (-0.1, "surface_tension = -0.1: allowed range is [0, 10]"),
     "contact_angle": (180.0, "contact_angle = 180.0: allowed range is (0, 180) deg"),

@@ -344,7 +344,7 @@ class MPSParams:
         _check_range("particle_shifting", self.particle_shifting, 0.0, 10.0)
         _check_range("velocity_filter", self.velocity_filter, 0.0, 0.5)
         if self.velocity_filter_order not in (1, 2):
-            raise ParameterError(f"velocity_filter_order must be 1 or 2, got {self.velocity_filter_order!r}")
+            raise ParameterError(f"velocity_filter_order = {self.velocity_filter_order!r}: allowed values are 1, 2")
         if self.higher_order_laplacian and self.dim != 2:
             raise ParameterError(
                 f"higher_order_laplacian = True: 2D only (in 3D the HL weight d2w/dr2 + 2/r dw/dr of eq. 4's w "
