@@ -11,7 +11,6 @@ from .constants import DUMMY, FLUID, WALL, MPSConstants
 from .correction import (
     apply_pressure_gradient,
     apply_velocity_filter,
-    filter_grid_velocity,
     filter_laplacian,
     sum_fluid_weights,
 )
@@ -126,8 +125,7 @@ __all__ = [
     "apply_particle_shift",
     "apply_pressure_gradient_cmps",
     "apply_pressure_gradient",
-    "filter_grid_velocity",  # session 8
-    "filter_laplacian",  # session 9: the order-2 filter
+    "filter_laplacian",  # the grid-scale velocity filter (sessions 8, 9)
     "apply_velocity_filter",
     "sum_fluid_weights",
     "apply_surface_pressure",

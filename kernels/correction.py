@@ -99,7 +99,7 @@ def sum_fluid_weights(
     neighbor_counts: wp.array[wp.int32],
     sums: wp.array[float],
 ):
-    """sum_j w_ij over the fluid neighbours within eq. 5's r_e, for fluid i (filter_grid_velocity's normalisation)."""
+    """sum_j w_ij over the fluid neighbours within eq. 5's r_e, for fluid i (filter_laplacian's normalisation)."""
     i = wp.tid()
     total = float(0.0)
     if kinds[i] == FLUID:
@@ -109,44 +109,6 @@ def sum_fluid_weights(
             if kinds[j] == FLUID:
                 total += weight(wp.length(positions[j] - xi), c.radius_number_density)
     sums[i] = total
-
-
-@wp.kernel
-def filter_grid_velocity(
-    c: MPSConstants,
-    strength: float,
-    positions_in: wp.array[wp.vec3],
-    velocities_in: wp.array[wp.vec3],
-    sums: wp.array[float],
-    kinds: wp.array[wp.int8],
-    neighbors: wp.array2d[wp.int32],
-    neighbor_counts: wp.array[wp.int32],
-    time_step: wp.array[float],
-    positions_out: wp.array[wp.vec3],
-    velocities_out: wp.array[wp.vec3],
-):
-    """u_i += strength sum_j w_ij (1 / S_i + 1 / S_j) / 2 (u_j - u_i) over the fluid neighbours within eq. 5's r_e
-    (S = sum_fluid_weights), and r_i += dt (that change), for fluid i (MPSParams.velocity_filter). The pair
-    coefficient is symmetric, so the fluid's momentum is kept exactly, and a surface particle (S < n0) is damped as
-    fully as an interior one (S = n0 there: the pair weight is w / n0). The column-alternating mode of still water
-    leaves eq. 5's n unchanged to first order, so no pressure equation restores it (tools/projection_gain.py); this
-    damps it by ~strength a step, a smooth flow of wavenumber k by ~strength (k l0)^2. Fluid neighbours only: the
-    walls add no drag. positions_in and velocities_in are copies of the step's (a gather, not an update in place)."""
-    i = wp.tid()
-    if kinds[i] != FLUID or sums[i] <= 0.0:
-        return
-    xi = positions_in[i]
-    ui = velocities_in[i]
-    total = wp.vec3(0.0)
-    for k in range(neighbor_counts[i]):
-        j = neighbors[k, i]
-        if kinds[j] == FLUID:
-            w = weight(wp.length(positions_in[j] - xi), c.radius_number_density)
-            if w > 0.0:
-                total += (0.5 * w * (1.0 / sums[i] + 1.0 / sums[j])) * (velocities_in[j] - ui)
-    du = total * strength
-    velocities_out[i] = ui + du
-    positions_out[i] = xi + du * time_step[0]
 
 
 @wp.kernel
@@ -161,9 +123,14 @@ def filter_laplacian(
     out: wp.array[wp.vec3],
 ):
     """(L v)_i = sum_j w_ij (1 / S_i + 1 / S_j) / 2 (v_j - v_i) over the fluid neighbours within eq. 5's r_e, for
-    fluid i (0 elsewhere): filter_grid_velocity's change per unit strength, as a field, so that the order-2 filter
-    (MPSParams.velocity_filter_order) can apply it twice. Its pair coefficients are symmetric, so sum_i (L v)_i = 0
-    for any v: L L keeps the momentum too."""
+    fluid i (0 elsewhere; S = sum_fluid_weights): the grid-scale velocity filter's change per unit strength
+    (MPSParams.velocity_filter; apply_velocity_filter adds EPS L u at order 1, -EPS L (L u) at order 2). The pair
+    coefficient is symmetric, so sum_i (L v)_i = 0 for any v and the fluid's momentum is kept exactly at either order,
+    and a surface particle (S < n0) is damped as fully as an interior one (S = n0 there: the pair weight is w / n0).
+    The column-alternating mode of still water leaves eq. 5's n unchanged to first order, so no pressure equation
+    restores it (tools/projection_gain.py); order 1 damps it by ~EPS a step, a smooth flow of wavenumber k by
+    ~EPS (k l0)^2. Fluid neighbours only: the walls add no drag. positions and values are copies of the step's (a
+    gather, not an update in place)."""
     i = wp.tid()
     total = wp.vec3(0.0)
     if kinds[i] == FLUID and sums[i] > 0.0:
@@ -189,8 +156,9 @@ def apply_velocity_filter(
     positions_out: wp.array[wp.vec3],
     velocities_out: wp.array[wp.vec3],
 ):
-    """u_i = u_i + strength change_i, r_i += dt strength change_i, for fluid i (the order-2 filter: change = L L u,
-    strength = -EPS; a smooth flow of wavenumber k loses ~EPS (k l0)^4 a step instead of the order 1's EPS (k l0)^2)."""
+    """u_i += strength change_i and r_i += dt strength change_i, for fluid i: order 1, change = L u, strength = EPS;
+    order 2, change = L (L u), strength = -EPS (a smooth flow of wavenumber k then loses ~EPS (k l0)^4 a step instead
+    of ~EPS (k l0)^2)."""
     i = wp.tid()
     if kinds[i] != FLUID:
         return

@@ -1,4 +1,4 @@
-"""The grid-scale velocity filter (MPSParams.velocity_filter, kernels.correction.filter_grid_velocity; session 8,
+"""The grid-scale velocity filter (MPSParams.velocity_filter, kernels.correction.filter_laplacian; session 8,
 docs/boiling.md "Where the still tank's motion is", docs/stability.md).
 
 References:

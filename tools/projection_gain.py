@@ -198,7 +198,7 @@ print(
 print(f"gains: real part {kappa.real.min():+.4g} .. {kappa.real.max():+.4g}; {int((kappa.real < -1e-9).sum())} below 0")
 print(f"worst gain {k:.4g}: |lambda| = {grow:.5f} a step")
 if args.velocity_filter > 0.0:
-    # the filter's matrix on the fluid's velocities (kernels.correction.filter_grid_velocity): (L u)_i =
+    # the filter's matrix on the fluid's velocities (kernels.correction.filter_laplacian): (L u)_i =
     # sum_j w (1/S_i + 1/S_j) / 2 (u_j - u_i) over the fluid neighbours, S the sum of w; M = I + EPS L or I - EPS L^2
     ff = (r < RE_N) & (fpos[i_] >= 0) & (fpos[j_] >= 0)
     fi, fj, fw = fpos[i_[ff]], fpos[j_[ff]], weight(r[ff], RE_N)

@@ -184,7 +184,7 @@ class MPSParams:
     2012 on the number density, |dr| <= 0.2 l0, free-surface particles not shifted); 0 = off."""
     velocity_filter: float = 0.0
     """EPS of a grid-scale velocity filter after each correction, u_i += EPS sum_j w (1/S_i + 1/S_j)/2 (u_j - u_i) over
-    the fluid neighbours within eq. 5's r_e, S the sum of w (kernels.correction.filter_grid_velocity; momentum kept
+    the fluid neighbours within eq. 5's r_e, S the sum of w (kernels.correction.filter_laplacian; momentum kept
     exactly, surface rows damped as the interior); 0 = off.
     Session 8: the paper's operator pair leaves still water under gravity a column-alternating mode of slightly
     negative gain (growing ~3.7 % a step at relaxation 0.2, tools/projection_gain.py), which no density source

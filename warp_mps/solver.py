@@ -147,9 +147,9 @@ class MPSSolver:
             self._filter_velocities = wp.zeros_like(self.velocities)
             self._filter_positions = wp.zeros_like(self.positions)
             self._filter_sums = wp.zeros(n, dtype=float, device=d)
-            if params.velocity_filter_order == 2:  # L u, then L L u
-                self._filter_lap1 = wp.zeros_like(self.velocities)
-                self._filter_lap2 = wp.zeros_like(self.velocities)
+            self._filter_lap1 = wp.zeros_like(self.velocities)  # L u
+            if params.velocity_filter_order == 2:
+                self._filter_lap2 = wp.zeros_like(self.velocities)  # L (L u)
         if params.pressure_source == "ecs":  # n^k, (Dn/Dt)^k of the error-compensating terms
             self._density_k = wp.zeros(n, dtype=float, device=d)
             self._rate_k = wp.zeros(n, dtype=float, device=d)
@@ -782,6 +782,7 @@ class MPSSolver:
         )
 
     def _filter_grid_velocity(self) -> None:
+        """u += EPS L u (order 1) or u -= EPS L (L u) (order 2), L = kernels.filter_laplacian (velocity_filter)."""
         wp.copy(self._filter_velocities, self.velocities)
         wp.copy(self._filter_positions, self.positions)
         wp.launch(
@@ -791,31 +792,11 @@ class MPSSolver:
             outputs=[self._filter_sums],
             device=self.device,
         )
-        if self.params.velocity_filter_order == 2:
-            self._filter_grid_velocity_order2()
-            return
-        wp.launch(
-            K.filter_grid_velocity,
-            dim=self.particle_count,
-            inputs=[
-                self.constants,
-                float(self.params.velocity_filter),
-                self._filter_positions,
-                self._filter_velocities,
-                self._filter_sums,
-                self.kinds,
-                self.neighbors,
-                self.neighbor_counts,
-                self._time_step,
-            ],
-            outputs=[self.positions, self.velocities],
-            device=self.device,
-        )
-
-    def _filter_grid_velocity_order2(self) -> None:
-        """u -= EPS L (L u) (MPSParams.velocity_filter_order = 2), from the copies _filter_grid_velocity made."""
         common = [self._filter_sums, self.kinds, self.neighbors, self.neighbor_counts]
-        for values, out in ((self._filter_velocities, self._filter_lap1), (self._filter_lap1, self._filter_lap2)):
+        passes = [(self._filter_velocities, self._filter_lap1)]
+        if self.params.velocity_filter_order == 2:
+            passes.append((self._filter_lap1, self._filter_lap2))
+        for values, out in passes:
             wp.launch(
                 K.filter_laplacian,
                 dim=self.particle_count,
@@ -823,14 +804,15 @@ class MPSSolver:
                 outputs=[out],
                 device=self.device,
             )
+        order2 = self.params.velocity_filter_order == 2
         wp.launch(
             K.apply_velocity_filter,
             dim=self.particle_count,
             inputs=[
-                -float(self.params.velocity_filter),
+                (-1.0 if order2 else 1.0) * float(self.params.velocity_filter),
                 self._filter_positions,
                 self._filter_velocities,
-                self._filter_lap2,
+                passes[-1][1],
                 self.kinds,
                 self._time_step,
             ],
