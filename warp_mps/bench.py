@@ -156,6 +156,8 @@ def benchmark_state(
         stages["collision"] = s._apply_collisions
     if p.particle_shifting > 0.0:
         stages["particle shifting"] = s._shift_particles  # issue 8 (the other options time as their stage)
+    if p.velocity_filter > 0.0:
+        stages[f"velocity filter (order {p.velocity_filter_order})"] = s._filter_grid_velocity  # sessions 8, 9
     stages["stages before the solve, launched"] = s._stages_before_solve
     if s._stage_graphs is not None:
         stages["stages before the solve, one graph"] = lambda: s._run_stages("before the solve", s._stages_before_solve)
@@ -326,10 +328,12 @@ def bench(args) -> int:
     import warp as wp
     from tqdm import tqdm
 
+    from .cli import parse_param_options
     from .params import MPSParams
 
     wp.config.log_level = wp.LOG_WARNING
     wp.init()
+    params = MPSParams().replace(**parse_param_options(getattr(args, "set", None) or []))
     dev = wp.get_device(args.device)
     report = {
         "date": date.today().isoformat(),
@@ -339,13 +343,13 @@ def bench(args) -> int:
         "precision": "float32",
         "dim": args.dim,
         "repeat": args.repeat,
-        "params": json.loads(MPSParams().to_json()),
+        "params": json.loads(params.to_json()),
         "runs": [],
     }
     if dev.is_cuda:
         report["copy_bandwidth_B_per_s"] = copy_bandwidth(dev)
     for count in tqdm(args.particle_count, desc="bench", unit="size", disable=args.quiet):
-        run = benchmark_state(count, device=args.device, dim=args.dim, repeat=args.repeat)
+        run = benchmark_state(count, device=args.device, dim=args.dim, repeat=args.repeat, params=params)
         if "copy_bandwidth_B_per_s" in report:
             run["bandwidth_fraction"] = {
                 k: b / run["stages"][k]["median_s"] / report["copy_bandwidth_B_per_s"] for k, b in run["bytes"].items()

@@ -239,6 +239,9 @@ def build_parser() -> argparse.ArgumentParser:
     bench.add_argument("--repeat", type=int, default=10)
     bench.add_argument("--json", default=None, help="write the full report here")
     bench.add_argument("--quiet", action="store_true")
+    bench.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field (an option's stage is timed)"
+    )
     pre = sub.add_parser(
         "preview",
         help="draw frames of an HDF5 or USD output to a PNG",
