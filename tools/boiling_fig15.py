@@ -34,7 +34,7 @@ from warp_mps.bubble_tracks import track_bubbles  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("runs", nargs="+")
-parser.add_argument("--out", default="docs/boiling")
+parser.add_argument("--out", default="docs/boiling", help="folder for nucleate_fig15.png (made if missing)")
 parser.add_argument("--bulk", type=float, default=96.0, help="T_b [C] of the runs")
 parser.add_argument("--site-radius", type=float, default=3.0e-3, help="R_s [m]")
 parser.add_argument(

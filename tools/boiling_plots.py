@@ -19,7 +19,7 @@ from warp_mps.boiling_analysis import DEPARTURE_HOLD, base_width, departure, run
 
 parser = argparse.ArgumentParser()
 parser.add_argument("runs", nargs="+")
-parser.add_argument("--out", default="docs/boiling")
+parser.add_argument("--out", default="docs/boiling", help="folder for the PNGs (made if missing)")
 parser.add_argument("--frames-of", type=int, default=None, help="index of the run whose frames to draw (110 C)")
 parser.add_argument("--frames-png", default="nucleate_frames.png")
 args = parser.parse_args()
