@@ -479,8 +479,9 @@ def nose_radius(cells: np.ndarray, cell: float, fit_fraction: float = 0.7) -> fl
 
     The fit must span a chord wide against the cell: a 2D cap bubble's nose radius is ~3 times its equivalent radius
     R_0 (a circular cap of half-angle 50 deg over a flat base: R_nose = R_0 sqrt(pi / (0.873 - sin 50 cos 50)) =
-    2.9 R_0, half-chord 2.2 R_0), so over +-R_0 the nose sags only R_0 / 6 below its top, a few cells at R_0 / l0 = 5:
-    over +-0.7 of the half-chord the fit reads such a lattice cap to 2 % (tests/test_bubbles.py)."""
+    2.9 R_0, half-chord 2.2 R_0), so over +-R_0 the nose sags only R_0 / 6 below its top, a few cells at R_0 / l0 = 5.
+    Over +-0.7 of the half-chord the fit reads a rasterised cap of R_nose = 58 / 116 cells within 4.7 / 1.6 % at worst
+    over 400 offsets (tests/test_bubbles.py; ~4 % low at 29 cells, R_0 / l0 = 5)."""
     ix, iy = cells[:, 0], cells[:, 1]
     cols = np.unique(ix)
     top = np.array([iy[ix == c].max() for c in cols])
