@@ -113,6 +113,30 @@ def test_sweep_set_is_checked_before_any_case_runs(args, message, tmp_path):
     assert not (tmp_path / "sw" / "breaking_modes.csv").exists()
 
 
+@pytest.mark.parametrize(
+    "command, message",
+    [
+        (["validate", "--set", "velocity_filter=0.9"], "velocity_filter = 0.9: allowed range is [0, 0.5]"),
+        (["validate", "--set", "tank_width=1"], "tank_width: unknown key"),
+        (["bench", "--set", "velocity_filter_order=3"], "velocity_filter_order = 3: allowed values are 1, 2"),
+    ],
+)
+def test_validate_and_bench_set_is_checked_before_any_run(command, message, tmp_path):
+    proc = run_cli(*command, "--device", "cpu", *(["--out", str(tmp_path / "v")] if command[0] == "validate" else []))
+    assert proc.returncode == 2, proc.stderr
+    assert message in proc.stderr, proc.stderr
+    assert not (tmp_path / "v").exists()
+
+
+def test_bench_times_the_velocity_filter_when_it_is_on():
+    from warp_mps.bench import benchmark_state
+
+    run = benchmark_state(1000, device="cpu", repeat=1, warmup_steps=2, params=MPSParams(velocity_filter=0.1))
+    assert run["stages"]["velocity filter (order 1)"]["median_s"] > 0.0
+    run = benchmark_state(1000, device="cpu", repeat=1, warmup_steps=2)
+    assert not any("velocity filter" in k for k in run["stages"])
+
+
 def test_set_options_are_typed_and_split():
     params, options = parse_set_options("dam_break", ["cg_max_iterations=50", "collision=false", "tank_width=1"])
     assert params == {"cg_max_iterations": 50, "collision": False}

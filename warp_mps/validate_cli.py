@@ -25,10 +25,10 @@ def validate(args) -> int:
     from .validation import run_dam_break, run_still_water
 
     wp.config.log_level = wp.LOG_WARNING
+    changes = parse_param_options(getattr(args, "set", None) or [])  # refused before any folder or run
+    params = MPSParams().replace(**changes) if changes else None  # None: each run's own defaults
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    changes = parse_param_options(getattr(args, "set", None) or [])
-    params = MPSParams().replace(**changes) if changes else None  # None: each run's own defaults
     report = {"device": None, "params_set": changes, "dam_break": [], "still_water": None}
     fig, (ax_z, ax_h) = plt.subplots(1, 2, figsize=(11, 4.2))
     for res in args.resolutions:
