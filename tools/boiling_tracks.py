@@ -6,7 +6,9 @@ warp_mps.bubble_tracks, docs/boiling.md "Departures read from the frames (sessio
 Prints, per run, the voids and slivers of the frames, the per-step detector's departure (largest void only) and each
 departure event of the tracker: time, R_eq against Fritz's 0.5 fritz_departure_diameter(params, contact_angle), the
 rise, and the remnant left on the wall. The plot: R_eq of every track against time (one colour per track; stars:
-departures, open circles: the remnant at a departure; grey: the per-step largest void).
+departures, open circles: the remnant at a departure; grey: the per-step largest void). Runs of the same wall
+temperature, angle and l0 are summed up as an ensemble at the end: how many depart, and the mean and spread of
+their first departures' time and R_eq.
 """
 
 import argparse
@@ -115,6 +117,30 @@ for path in args.runs:
             f"R_eq {mm(d.final_radius):.3f} mm there, {d.end}); remnant: {rem}"
         )
     results.append((path, ra, tr, h, fritz, planar, angle))
+
+# ensembles: runs of the same wall temperature, angle and l0 (e.g. steps that differ in the last digits: the growth of
+# the first 10-20 ms amplifies round-off, so one run's departure is a draw; docs/boiling.md, session 9)
+groups = {}
+for _path, ra, tr, _h, fritz, planar, angle in results:
+    key = (ra.get("wall", float("nan")), angle, ra.get("spacing"))
+    groups.setdefault(key, []).append((tr, fritz, planar))
+for (wall_c, angle, spacing), runs in groups.items():
+    if len(runs) < 2:
+        continue
+    first = [tr.departures[0] for tr, _, _ in runs if tr.departures]
+    line = f"== ensemble T_w = {wall_c:g} C, {angle:g} deg, l0 = {spacing}: {len(first)} of {len(runs)} runs depart"
+    if first:
+        fritz, planar = runs[0][1], runs[0][2]
+        td = np.array([mm(d.time) for d in first])
+        rd = np.array([mm(d.radius) for d in first])
+        sd = (lambda a, f: f" +- {a.std(ddof=1):{f}}") if len(first) > 1 else (lambda a, f: "")
+        line += (
+            f" (first departures: t {td.mean():.1f}{sd(td, '.1f')} ms, {td.min():.1f}-{td.max():.1f}; R_eq "
+            f"{rd.mean():.3f}{sd(rd, '.3f')} mm, {rd.min():.3f}-{rd.max():.3f}: Fritz "
+            f"{rd.mean() / mm(fritz) - 1:+.1%}, the 2D balance "
+            f"{rd.mean() / mm(planar) - 1:+.1%})"
+        )
+    print(line)
 
 if args.png:
     import matplotlib
