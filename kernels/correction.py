@@ -129,8 +129,8 @@ def filter_laplacian(
     and a surface particle (S < n0) is damped as fully as an interior one (S = n0 there: the pair weight is w / n0).
     The column-alternating mode of still water leaves eq. 5's n unchanged to first order, so no pressure equation
     restores it (tools/projection_gain.py); order 1 damps it by ~EPS a step, a smooth flow of wavenumber k by
-    ~EPS (k l0)^2. Fluid neighbours only: the walls add no drag. positions and values are copies of the step's (a
-    gather, not an update in place)."""
+    ~EPS (k l0)^2. Fluid neighbours only: the walls add no drag. It writes `out` only, so positions and values can
+    be the solver's own arrays (apply_velocity_filter changes them after every pass is done)."""
     i = wp.tid()
     total = wp.vec3(0.0)
     if kinds[i] == FLUID and sums[i] > 0.0:
@@ -148,20 +148,18 @@ def filter_laplacian(
 @wp.kernel
 def apply_velocity_filter(
     strength: float,
-    positions_in: wp.array[wp.vec3],
-    velocities_in: wp.array[wp.vec3],
     change: wp.array[wp.vec3],
     kinds: wp.array[wp.int8],
     time_step: wp.array[float],
-    positions_out: wp.array[wp.vec3],
-    velocities_out: wp.array[wp.vec3],
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
 ):
-    """u_i += strength change_i and r_i += dt strength change_i, for fluid i: order 1, change = L u, strength = EPS;
-    order 2, change = L (L u), strength = -EPS (a smooth flow of wavenumber k then loses ~EPS (k l0)^4 a step instead
-    of ~EPS (k l0)^2)."""
+    """u_i += strength change_i and r_i += dt strength change_i, for fluid i, in place (each i its own: no gather):
+    order 1, change = L u, strength = EPS; order 2, change = L (L u), strength = -EPS (a smooth flow of wavenumber k
+    then loses ~EPS (k l0)^4 a step instead of ~EPS (k l0)^2)."""
     i = wp.tid()
     if kinds[i] != FLUID:
         return
     du = change[i] * strength
-    velocities_out[i] = velocities_in[i] + du
-    positions_out[i] = positions_in[i] + du * time_step[0]
+    velocities[i] = velocities[i] + du
+    positions[i] = positions[i] + du * time_step[0]

@@ -143,13 +143,9 @@ class MPSSolver:
             self._minimum_pressure = wp.zeros(n, dtype=float, device=d)
         if params.particle_shifting > 0.0:
             self._shift = wp.zeros_like(self.positions)
-        if params.velocity_filter > 0.0:  # copies the filter gathers from
-            self._filter_velocities = wp.zeros_like(self.velocities)
-            self._filter_positions = wp.zeros_like(self.positions)
+        if params.velocity_filter > 0.0:  # S, L u and (order 2) L (L u)
             self._filter_sums = wp.zeros(n, dtype=float, device=d)
-            self._filter_lap1 = wp.zeros_like(self.velocities)  # L u
-            if params.velocity_filter_order == 2:
-                self._filter_lap2 = wp.zeros_like(self.velocities)  # L (L u)
+            self._filter_laplacians = [wp.zeros_like(self.velocities) for _ in range(params.velocity_filter_order)]
         if params.pressure_source == "ecs":  # n^k, (Dn/Dt)^k of the error-compensating terms
             self._density_k = wp.zeros(n, dtype=float, device=d)
             self._rate_k = wp.zeros(n, dtype=float, device=d)
@@ -783,39 +779,36 @@ class MPSSolver:
 
     def _filter_grid_velocity(self) -> None:
         """u += EPS L u (order 1) or u -= EPS L (L u) (order 2), L = kernels.filter_laplacian (velocity_filter)."""
-        wp.copy(self._filter_velocities, self.velocities)
-        wp.copy(self._filter_positions, self.positions)
         wp.launch(
             K.sum_fluid_weights,
             dim=self.particle_count,
-            inputs=[self.constants, self._filter_positions, self.kinds, self.neighbors, self.neighbor_counts],
+            inputs=[self.constants, self.positions, self.kinds, self.neighbors, self.neighbor_counts],
             outputs=[self._filter_sums],
             device=self.device,
         )
-        common = [self._filter_sums, self.kinds, self.neighbors, self.neighbor_counts]
-        passes = [(self._filter_velocities, self._filter_lap1)]
-        if self.params.velocity_filter_order == 2:
-            passes.append((self._filter_lap1, self._filter_lap2))
-        for values, out in passes:
+        values = self.velocities
+        for out in self._filter_laplacians:  # L u, then L of that
             wp.launch(
                 K.filter_laplacian,
                 dim=self.particle_count,
-                inputs=[self.constants, self._filter_positions, values, *common],
+                inputs=[
+                    self.constants,
+                    self.positions,
+                    values,
+                    self._filter_sums,
+                    self.kinds,
+                    self.neighbors,
+                    self.neighbor_counts,
+                ],
                 outputs=[out],
                 device=self.device,
             )
-        order2 = self.params.velocity_filter_order == 2
+            values = out
+        sign = 1.0 if self.params.velocity_filter_order == 1 else -1.0
         wp.launch(
             K.apply_velocity_filter,
             dim=self.particle_count,
-            inputs=[
-                (-1.0 if order2 else 1.0) * float(self.params.velocity_filter),
-                self._filter_positions,
-                self._filter_velocities,
-                passes[-1][1],
-                self.kinds,
-                self._time_step,
-            ],
+            inputs=[sign * float(self.params.velocity_filter), values, self.kinds, self._time_step],
             outputs=[self.positions, self.velocities],
             device=self.device,
         )
