@@ -85,7 +85,7 @@ if w.any():
     print(
         f"window {tw[0]:.3f}-{tw[-1]:.3f} s (second half of the rise before a second void > 10 % of the bubble or the"
         f" nose within 3 R_0 of the surface): mean U {run['rise_velocity']:.4f} m/s, median R_nose"
-        f" {run['mean_nose_radius'] * 1e3:.2f} mm ({np.isfinite(rn[w]).mean() * 100:.0f} % of steps fitted),"
+        f" {run['median_nose_radius'] * 1e3:.2f} mm ({np.isfinite(rn[w]).mean() * 100:.0f} % of steps fitted),"
         f" 0.5 sqrt(g R_nose) = {run['reference']:.4f} m/s:"
         f" U / reference = {run['rise_velocity'] / run['reference']:.3f};"
         f" V_b / V_0 {run['volume'][w].mean() / run['volume'][0]:.3f}"

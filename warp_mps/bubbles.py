@@ -591,7 +591,7 @@ def rise_run(
     window = np.zeros(len(times), bool)
     window[end // 2 : end] = True
     finite = window & np.isfinite(nose)
-    mean_nose = float(np.median(nose[finite])) if finite.any() else float("nan")
+    median_nose = float(np.median(nose[finite])) if finite.any() else float("nan")
     return {
         "times": times,
         "centroid": centroid,
@@ -602,8 +602,8 @@ def rise_run(
         "second_volume": second,
         "window": window,
         "rise_velocity": float(np.mean(velocity[window])) if window.any() else float("nan"),
-        "mean_nose_radius": mean_nose,
-        "reference": 0.5 * float(np.sqrt(p.gravity * mean_nose)),
+        "median_nose_radius": median_nose,
+        "reference": 0.5 * float(np.sqrt(p.gravity * median_nose)),
         "steps": steps,
         "frames": snaps,
     }
