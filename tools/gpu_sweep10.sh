@@ -4,7 +4,8 @@
 # "c108:--wall,108,--spacing,1e-4,--set,clamp_interior_negative_pressure=true"). Each stops itself at WALL_LIMIT s
 # of wall time, keeping what it measured. Results: for each word W of PACK (e.g. "ca cb"), the pickles whose name
 # starts with W in one $OUT/boil_W.tar.gz (a file comes back up to 16 MiB), every other pickle as
-# $OUT/boil_<name>.pkl.gz (8 files come back at most), and $OUT/logs.txt.
+# $OUT/boil_<name>.pkl.gz (8 files come back at most), and $OUT/logs.txt. TESTS (test files of the checkout, e.g.
+# "tests/test_velocity_filter.py"): their cuda variants, side by side with the runs, log in $OUT/pytest.log.
 set -uo pipefail
 source "$(dirname "$0")/gpu_env.sh"  # install the checkout, R = checkout, cd /tmp
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee "$OUT/logs.txt"
@@ -17,7 +18,13 @@ for entry in ${BOILS:?}; do
     --out "/tmp/runs/boil_$name.pkl" > "/tmp/runs/boil_$name.txt" 2>&1 &
   pids+=($!)
 done
+if [ -n "${TESTS:-}" ]; then
+  timeout "${T_TESTS:-300}" python3 -m pytest -q -p no:cacheprovider --import-mode=importlib \
+    $(for f in $TESTS; do echo "$R/$f"; done) -k cuda > "$OUT/pytest.log" 2>&1 &
+  pids+=($!)
+fi
 for pid in "${pids[@]}"; do wait "$pid"; done
+[ -f "$OUT/pytest.log" ] && tail -4 "$OUT/pytest.log" | tee -a "$OUT/logs.txt"
 cd /tmp/runs
 for f in boil_*.txt; do echo "== $f"; grep -v "^ *$" "$f" | tail -30; done >> "$OUT/logs.txt"
 for W in ${PACK:-}; do
