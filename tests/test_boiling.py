@@ -170,6 +170,34 @@ def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat():
     assert 2.5e-4 < h.radius[0] < 3.5e-4 and all(np.isfinite(h.radius))
 
 
+@pytest.mark.parametrize("wall", ["mirror", "fixed"])
+def test_heated_wall_conducts_the_boundary_layers_heat_away_from_the_bubble(wall):
+    # Reference: the scene's liquid starts as the half space of the waiting period (T_b + dT erfc(y / 2 sqrt(alpha
+    # t_w)), wall surface y = 0), so away from the bubble the wall keeps conducting k dT / sqrt(pi alpha t) per unit
+    # area: waiting_heat(t_w + t) - waiting_heat(t_w) over the run (Carslaw & Jaeger 1959, 2.4). Measured on the wall
+    # bins more than 2 mm from the bubble's axis (1 mm from the side walls), where the bubble's push has not reached
+    # the wall layer in 2 ms (its growth moves the liquid by < 0.2 mm there). The scene's "mirror" wall (2 T_w - T_i):
+    # 0.97-0.99 of it over 5-20 ms (docs/boiling.md, "The heated wall's conduction"); tolerance 5 %, the image's
+    # error for the first rows (exact only for the wall particle at the fluid particle's own depth) plus the side
+    # walls' adiabatic cut within r_e of the bins. The wall particles at their own T_w put the Dirichlet condition
+    # ~0.8 l0 below the surface (docs/mafl.md) and start at half the flux: < 0.6 of it (not the scene's choice).
+    from warp_mps.boiling_analysis import waiting_heat
+
+    p = _params(thermal_wall=wall)
+    scene = build_scene("nucleate_boiling", p)
+    h = run_boiling(MPSSolver(scene, p, device="cpu"), end_time=2.0e-3)
+    l0 = p.particle_spacing
+    profile = np.asarray(h.wall_profile[-1]) / l0  # [J/m^2] per l0 bin of x
+    x = (np.arange(profile.size) + 0.5) * l0
+    far = np.abs(x - scene.info["bubble_centre"][0]) > 2.0e-3
+    t_w, dT = scene.info["waiting_time"], 14.0
+    ratio = profile[far].mean() / (waiting_heat(p, dT, t_w + h.times[-1]) - waiting_heat(p, dT, t_w))
+    if wall == "mirror":
+        assert abs(ratio - 1.0) < 0.05, ratio
+    else:
+        assert ratio < 0.6, ratio
+
+
 def test_run_boiling_stops_when_asked_and_keeps_what_it_measured():
     # stop (e.g. a wall-time budget, tools/boiling_run.py --wall-limit) is polled after each step: True ends the run
     # there, before end_time, with every measured step in the history.

@@ -70,7 +70,10 @@ def scene_params(
     surface) and clamped to 0 inside the liquid (clamp_interior_negative_pressure: the tension of thin liquid shot
     particles apart and diverged the runs; docs/boiling.md, "The interior clamp as the scene's default"), the
     liquid viscosity raised viscosity_factor times, interface_release_time = release_time_ratio l0^2 / alpha (0: B's
-    rule), and the vapour of slivers cut off the bubble kept (bubble_keep_fragment_vapour)."""
+    rule), the vapour of slivers cut off the bubble kept (bubble_keep_fragment_vapour), and the heated wall's
+    particles entering eq. 3 as the mirror 2 T_w - T_i (thermal_wall "mirror": with their own T_w the wall conducts
+    half the boundary layer's heat at l0 = 0.1 mm, the Dirichlet condition lying ~0.8 l0 below the wall surface;
+    docs/boiling.md, "The heated wall's conduction")."""
     base = boiling_params(spacing)
     alpha = base.thermal_conductivity / (base.density * base.specific_heat)
     c = dict(
@@ -81,6 +84,7 @@ def scene_params(
         kinematic_viscosity=viscosity_factor * base.kinematic_viscosity,
         interface_release_time=release_time_ratio * spacing**2 / alpha,
         bubble_keep_fragment_vapour=True,
+        thermal_wall="mirror",
     )
     return boiling_params(spacing, **{**c, **changes})
 

@@ -10,7 +10,8 @@ correlation, and the heat transfer split into latent heat, conduction and convec
 - Heat split (cumulative, per metre of depth in 2D) [J/m]:
   latent = h_fg x net evaporated mass (warp_mps.phase_change's accumulators: condensation counts negative);
   conduction = the heated wall's heat flow into the liquid, the wall pair terms of eq. 3 (eq. 8: rho C_p V alpha
-  2d/(lambda n0) (T_w - T_i) w_ij dt over fluid i and fixed-temperature wall or dummy j), summed every step;
+  2d/(lambda n0) (T_w - T_i) w_ij dt over fluid i and fixed-temperature wall or dummy j; twice that with
+  thermal_wall "mirror", the scene's), summed every step;
   convection = enthalpy rho C_p V (T_i - T_b) carried up through the plane y = Y (the top of the wall region, the
   waiting period's layer 2 sqrt(alpha t_w)) by the particles that cross it (down: negative).
   By eq. 8's antisymmetric pairs, conduction = latent + the rise of the liquid's sensible heat (closed to float32
@@ -80,7 +81,8 @@ def departure(times, touching, *, hold: float = 0.0) -> int | None:
 
 class WallHeatMeter:
     """Heat flow [W/m in 2D] from the fixed-temperature walls into the fluid by eq. 3's wall pair terms (kernels.thermal
-    conduct_heat with thermal_wall "fixed"), evaluated on the host at the state the next step conducts at (r^n, T^n).
+    conduct_heat), evaluated on the host at the state the next step conducts at (r^n, T^n). A pair's difference is
+    T_w - T_i with thermal_wall "fixed", (2 T_w - T_i) - T_i = 2 (T_w - T_i) with "mirror".
 
     Call `rate(solver)` just before `solver.step(dt)`; heat = rate dt."""
 
@@ -89,12 +91,11 @@ class WallHeatMeter:
         from .thermal import THERMAL_CONDITIONS, thermal_diffusivity
 
         p: MPSParams = solver.params
-        if p.thermal_wall != "fixed":
-            raise ValueError("WallHeatMeter: thermal_wall = 'fixed' only")
+        self.pair_factor = {"fixed": 1.0, "mirror": 2.0}[p.thermal_wall]
         lat = lattice_constants(p)
         self.radius = p.radius_laplacian * p.particle_spacing
         volume = p.particle_spacing**p.dim
-        self.scale = (p.density * p.specific_heat * volume * thermal_diffusivity(p) * 2.0 * p.dim) / (
+        self.scale = (self.pair_factor * p.density * p.specific_heat * volume * thermal_diffusivity(p) * 2.0 * p.dim) / (
             lat.lambda_laplacian * lat.n0_laplacian
         )
         cond = solver.thermal.conditions.numpy()
