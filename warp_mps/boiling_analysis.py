@@ -95,9 +95,9 @@ class WallHeatMeter:
         lat = lattice_constants(p)
         self.radius = p.radius_laplacian * p.particle_spacing
         volume = p.particle_spacing**p.dim
-        self.scale = (self.pair_factor * p.density * p.specific_heat * volume * thermal_diffusivity(p) * 2.0 * p.dim) / (
-            lat.lambda_laplacian * lat.n0_laplacian
-        )
+        self.scale = (
+            self.pair_factor * p.density * p.specific_heat * volume * thermal_diffusivity(p) * 2.0 * p.dim
+        ) / (lat.lambda_laplacian * lat.n0_laplacian)
         cond = solver.thermal.conditions.numpy()
         self.walls = np.flatnonzero(cond == THERMAL_CONDITIONS["fixed"])
         self.wall_temperature = solver.thermal.temperature.numpy()[self.walls].astype(np.float64)
