@@ -459,3 +459,13 @@ def test_scene_clamps_interior_tension_and_keeps_the_surface_laplace_values():
         else:
             assert min(inside) < -0.25 * SIGMA / 3.0e-4, min(inside)
         assert min(surface) < -0.5 * SIGMA / 3.0e-4, min(surface)
+
+
+def test_run_params_reads_runs_made_before_the_mirror_wall_as_fixed():
+    # tools/boiling_run.py's pickles keep their arguments; those of session 10 on name thermal_wall, older ones ran
+    # with the wall particles at their own T_w. Arguments still to run (no history) get the scene's mirror wall.
+    from warp_mps.boiling_analysis import run_params
+
+    assert run_params({"args": {"spacing": 1.0e-4}}).thermal_wall == "mirror"
+    assert run_params({"args": {"spacing": 1.0e-4}, "history": {}}).thermal_wall == "fixed"
+    assert run_params({"args": {"spacing": 1.0e-4, "thermal_wall": "mirror"}, "history": {}}).thermal_wall == "mirror"

@@ -43,6 +43,7 @@ args = parser.parse_args()
 # the rule tools/boiling_tracks.py and boiling_plots.py rebuild it by (the pickle keeps these arguments)
 run_args = {**vars(args), **parse_param_options(args.set)}
 p = run_params({"args": run_args})
+run_args["thermal_wall"] = p.thermal_wall  # the pickle names it (run_params reads older ones as "fixed")
 scene = build_scene(
     "nucleate_boiling",
     p,

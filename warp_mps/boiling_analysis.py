@@ -426,7 +426,8 @@ def run_params(run: dict) -> MPSParams:
     """The params of a run from its arguments (tools/boiling_run.py builds them with this, and its pickles keep the
     arguments; its defaults where an older pickle lacks one); an argument named as an MPSParams field is passed on
     too. l0: args spacing, else the pool depth over
-    args resolution (the example's), else the first frame's lattice."""
+    args resolution (the example's), else the first frame's lattice. A finished run (one with a history) whose
+    arguments do not name thermal_wall was made before the scene's mirror wall (session 10): "fixed"."""
     run_args = run.get("args", {})
     spacing = run_args.get("spacing")
     if spacing is None and run_args.get("resolution"):
@@ -435,6 +436,8 @@ def run_params(run: dict) -> MPSParams:
         spacing = lattice_spacing(run["frames"][0])
     fields = {f.name for f in dataclasses.fields(MPSParams)}
     extra = {k: v for k, v in run_args.items() if k in fields and k != "contact_angle"}
+    if "history" in run and "thermal_wall" not in extra:
+        extra["thermal_wall"] = "fixed"
     from .boiling import RELEASE_TIME_RATIO, VISCOSITY_FACTOR, scene_params
 
     return scene_params(
