@@ -7,8 +7,8 @@ Prints, per run, the voids and slivers of the frames, the per-step detector's de
 departure event of the tracker: time, R_eq against Fritz's 0.5 fritz_departure_diameter(params, contact_angle), the
 rise, and the remnant left on the wall. The plot: R_eq of every track against time (one colour per track; stars:
 departures, open circles: the remnant at a departure; grey: the per-step largest void). Runs of the same wall
-temperature, angle and l0 are summed up as an ensemble at the end: how many depart, and the mean and spread of
-their first departures' time and R_eq.
+temperature, angle, l0 and thermal wall are summed up as an ensemble at the end: how many depart, and the mean and
+spread of their first departures' time and R_eq; --ensemble-png draws each ensemble's R_eq curves in one panel.
 """
 
 import argparse
@@ -27,6 +27,11 @@ parser.add_argument("--png", default=None, help="plot of R_eq per track against 
 parser.add_argument("--hold", type=float, default=DEPARTURE_HOLD, help="[s] shortest final stretch off the wall")
 parser.add_argument("--max-speed", type=float, default=MAX_SPEED, help="[m/s] nearest-centroid fallback's reach")
 parser.add_argument("--plot-min-frames", type=int, default=2, help="tracks shorter than this: dots, not lines")
+parser.add_argument(
+    "--ensemble-png",
+    default=None,
+    help="plot of each ensemble's per-step R_eq, one panel per ensemble, stars: departures",
+)
 args = parser.parse_args()
 
 
@@ -116,19 +121,21 @@ for path in args.runs:
             f"rise {d.rise_speed:.3f} m/s ({mm(d.rise):+.2f} mm to {mm(d.until):.1f} ms, "
             f"R_eq {mm(d.final_radius):.3f} mm there, {d.end}); remnant: {rem}"
         )
-    results.append((path, ra, tr, h, fritz, planar, angle))
+    results.append((path, ra, tr, h, fritz, planar, angle, p.thermal_wall))
 
 # ensembles: runs of the same wall temperature, angle and l0 (e.g. steps that differ in the last digits: the growth of
 # the first 10-20 ms amplifies round-off, so one run's departure is a draw; docs/boiling.md, session 9)
 groups = {}
-for _path, ra, tr, _h, fritz, planar, angle in results:
-    key = (ra.get("wall", float("nan")), angle, ra.get("spacing"))
-    groups.setdefault(key, []).append((tr, fritz, planar))
-for (wall_c, angle, spacing), runs in groups.items():
-    if len(runs) < 2:
-        continue
-    first = [tr.departures[0] for tr, _, _ in runs if tr.departures]
-    line = f"== ensemble T_w = {wall_c:g} C, {angle:g} deg, l0 = {spacing}: {len(first)} of {len(runs)} runs depart"
+for _path, ra, tr, h, fritz, planar, angle, thermal_wall in results:
+    key = (ra.get("wall", float("nan")), angle, ra.get("spacing"), thermal_wall)
+    groups.setdefault(key, []).append((tr, fritz, planar, h))
+groups = {k: v for k, v in groups.items() if len(v) >= 2}
+for (wall_c, angle, spacing, thermal_wall), runs in groups.items():
+    first = [tr.departures[0] for tr, *_ in runs if tr.departures]
+    line = (
+        f"== ensemble T_w = {wall_c:g} C, {angle:g} deg, l0 = {spacing}, {thermal_wall} wall: {len(first)} of "
+        f"{len(runs)} runs depart"
+    )
     if first:
         fritz, planar = runs[0][1], runs[0][2]
         td = np.array([mm(d.time) for d in first])
@@ -150,7 +157,7 @@ if args.png:
 
     fig, axes = plt.subplots(len(results), 1, figsize=(9, 1.2 + 2.2 * len(results)), sharex=True, squeeze=False)
     colours = plt.get_cmap("tab10")
-    for ax, (path, ra, tr, h, fritz, planar, angle) in zip(axes[:, 0], results, strict=True):
+    for ax, (path, ra, tr, h, fritz, planar, angle, _wall) in zip(axes[:, 0], results, strict=True):
         if "radius" in h:
             ax.plot(mm(h["times"]), mm(h["radius"]), color="0.75", lw=2.5, zorder=0, label="largest void, per step")
         for n, tk in enumerate(sorted(tr.tracks.values(), key=lambda tk: tk.times[0])):
@@ -176,3 +183,31 @@ if args.png:
     fig.tight_layout()
     fig.savefig(args.png, dpi=110)
     print(f"wrote {args.png}")
+
+if args.ensemble_png and groups:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, len(groups), figsize=(4.6 * len(groups), 3.8), sharey=True, squeeze=False)
+    for ax, ((wall_c, angle, spacing, thermal_wall), runs) in zip(axes[0], groups.items(), strict=True):
+        fritz, planar = runs[0][1], runs[0][2]
+        for tr, _, _, h in runs:
+            departs = bool(tr.departures)
+            ax.plot(mm(h["times"]), mm(h["radius"]), lw=1.0, color="tab:blue" if departs else "0.6", zorder=2 * departs)
+            if departs:
+                d = tr.departures[0]
+                ax.plot(mm(d.time), mm(d.radius), "*", ms=11, color="k", mfc="gold", zorder=5)
+        ax.axhline(mm(fritz), color="k", ls="--", lw=0.8, label=f"Fritz R_d ({angle:g} deg)")
+        ax.axhline(mm(planar), color="k", ls=":", lw=0.8, label="2D contact-line balance")
+        n = sum(bool(tr.departures) for tr, *_ in runs)
+        ax.set_title(
+            f"T_w = {wall_c:g} C, l0 = {mm(spacing):g} mm, {thermal_wall} wall: {n} of {len(runs)} depart", fontsize=9
+        )
+        ax.set_xlabel("t [ms]  (blue: runs that depart, star: departure)")
+        ax.legend(fontsize=7, loc="lower right")
+    axes[0, 0].set_ylabel("R_eq of the largest void, per step [mm]")
+    fig.tight_layout()
+    fig.savefig(args.ensemble_png, dpi=110)
+    print(f"wrote {args.ensemble_png}")
