@@ -469,3 +469,33 @@ def test_run_params_reads_runs_made_before_the_mirror_wall_as_fixed():
     assert run_params({"args": {"spacing": 1.0e-4}}).thermal_wall == "mirror"
     assert run_params({"args": {"spacing": 1.0e-4}, "history": {}}).thermal_wall == "fixed"
     assert run_params({"args": {"spacing": 1.0e-4, "thermal_wall": "mirror"}, "history": {}}).thermal_wall == "mirror"
+
+
+def test_apparent_contact_angle_inverts_the_circular_cap():
+    # A 2D circular cap of radius R whose tangent makes the angle phi with the wall inside the vapour has the half
+    # base b = R sin phi and the area R^2 (phi - sin phi cos phi) (the circle less the segment below the wall); the
+    # angle in the liquid is 180 - phi. Exact up to the root finder's tolerance (1e-12 rad).
+    from warp_mps.boiling_analysis import apparent_contact_angle
+
+    for liquid_angle in (20.0, 45.0, 90.0, 120.0, 160.0):
+        phi = math.radians(180.0 - liquid_angle)
+        radius = 1.3e-3
+        area = radius**2 * (phi - math.sin(phi) * math.cos(phi))
+        assert apparent_contact_angle(area, 2.0 * radius * math.sin(phi)) == pytest.approx(liquid_angle, abs=1e-6)
+    assert apparent_contact_angle(0.5 * math.pi * 1e-6, 2e-3) == pytest.approx(90.0, abs=1e-9)  # half disc
+    assert math.isnan(apparent_contact_angle(1e-6, 0.0))  # off the wall
+
+
+def test_apparent_contact_angle_of_the_placed_cap():
+    # The scene places a circular bubble of radius R_0 whose centre lies R_0 cos(theta) above the wall: a cap meeting
+    # the wall at theta in the liquid. Read back from its void (largest_bubble_foot: the void's area and the x extent
+    # of its cells below the first liquid row) at R_0 = 15 l0. Tolerance 3 deg: the foot is the void raster's extent
+    # at y < l0 / 2, so its half width is known to about half a spacing: at R_0 / l0 = 15 that moves the angle by
+    # 1-3 deg over 30-90 deg (read: 31.9 / 46.8 / 60.3 / 89.4 deg).
+    from warp_mps.boiling_analysis import apparent_contact_angle, largest_bubble_foot
+
+    p = _params()
+    for angle in (30.0, 45.0, 60.0, 90.0):
+        scene = build_scene("nucleate_boiling", p, bubble_radius=1.5e-3, contact_angle=angle)
+        area, foot = largest_bubble_foot(scene.positions, scene.kinds, p)
+        assert apparent_contact_angle(area, foot) == pytest.approx(angle, abs=3.0), angle

@@ -40,8 +40,10 @@ from .params import MPSParams
 
 __all__ = [
     "DEPARTURE_HOLD",
+    "apparent_contact_angle",
     "axisymmetric_heat",
     "base_width",
+    "largest_bubble_foot",
     "boiling_cycle",
     "lemmert_chawla_site_density",
     "rohsenow_heat_flux",
@@ -397,20 +399,49 @@ def rohsenow_heat_flux(params: MPSParams, wall_superheat, c_sf: float = 0.013, n
     return mu * params.latent_heat * cap * x**3
 
 
-def base_width(positions, kinds, params: MPSParams) -> float:
-    """Width [m] of the largest bubble's foot on the wall: the x extent of its void cells below the first liquid
-    row's centres (y < l0/2, touches_wall), 0 when it is off the wall; nan without a bubble (2D)."""
+def largest_bubble_foot(positions, kinds, params: MPSParams) -> tuple[float, float]:
+    """(area [m^2], foot width [m]) of the largest bubble (2D): its void volume, and the x extent of its void cells
+    below the first liquid row's centres (y < l0/2, touches_wall), 0 when it is off the wall; (nan, nan) without a
+    bubble."""
     from .bubbles import INACTIVE, find_voids
 
     x = np.asarray(positions, dtype=np.float64)[np.asarray(kinds) != INACTIVE]
     voids = find_voids(x, params)
     if not voids.bubbles:
-        return float("nan")
+        return float("nan"), float("nan")
     big = max(voids.bubbles, key=lambda k: voids.volumes[k])
     cells = voids.cells[big]
     cell = params.bubble_cell_ratio * params.particle_spacing
     low = cells[(cells[:, 1] * cell) < 0.5 * params.particle_spacing]
-    return float((low[:, 0].max() - low[:, 0].min() + 1) * cell) if len(low) else 0.0
+    width = float((low[:, 0].max() - low[:, 0].min() + 1) * cell) if len(low) else 0.0
+    return float(voids.volumes[big]), width
+
+
+def base_width(positions, kinds, params: MPSParams) -> float:
+    """Width [m] of the largest bubble's foot on the wall (largest_bubble_foot), 0 off the wall, nan without one."""
+    return largest_bubble_foot(positions, kinds, params)[1]
+
+
+def apparent_contact_angle(area, base):
+    """Contact angle [deg], in the liquid, of the 2D circular cap of vapour with this area [m^2] on a foot of this
+    width [m] on the wall: with phi the angle inside the vapour between the wall and the cap's tangent at the contact
+    line, A / b^2 = (phi - sin phi cos phi) / sin^2 phi for the half base b (a half disc: phi = 90 deg, pi / 2), which
+    grows monotonically in phi from 0 to infinity at 180 deg; the liquid's angle is 180 deg - phi. nan where the foot
+    is 0 or not finite (the bubble is off the wall)."""
+    from scipy.optimize import brentq
+
+    area, base = float(area), float(base)
+    if not (np.isfinite(area) and np.isfinite(base)) or base <= 0.0 or area <= 0.0:
+        return float("nan")
+    target = area / (0.5 * base) ** 2
+
+    def ratio(phi):
+        return (phi - math.sin(phi) * math.cos(phi)) / math.sin(phi) ** 2 - target
+
+    lo, hi = 1.0e-6, math.pi - 1.0e-6
+    if ratio(hi) < 0.0:  # beyond the nearly closed circle's ratio: the foot is a point
+        return 0.0
+    return 180.0 - math.degrees(brentq(ratio, lo, hi, xtol=1.0e-12))
 
 
 # -- the pickles of tools/boiling_run.py ----------------------------------------------------------------------
