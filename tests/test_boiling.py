@@ -159,8 +159,8 @@ def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat():
     wall = h.conduction[-1]
     balance = h.latent[-1] + h.sensible[-1]
     # the order of the flow (so the balance is not 0 = 0): the half space's wall flux k (T_w - T_b) / sqrt(pi alpha
-    # t_w) over the 6 mm wall for the run's time; eq. 8 with the wall at its T_w (thermal_wall "fixed") conducts less
-    # through the one-sided neighbourhood (docs/mafl.md), and the bubble's foot covers part of the wall: 0.3-1.2 of it
+    # t_w) over the 6 mm wall for the run's time; the scene's mirror wall conducts it away from the bubble (the test
+    # below), and the bubble's foot covers part of the wall: 0.3-1.2 of it
     alpha = p.thermal_conductivity / (p.density * p.specific_heat)
     flux = p.thermal_conductivity * 14.0 / math.sqrt(math.pi * alpha * scene.info["waiting_time"])
     ratio = wall / (flux * 0.006 * h.times[-1])
