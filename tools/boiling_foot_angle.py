@@ -36,6 +36,9 @@ for path in args.runs:
     with open(path, "rb") as f:
         run = pickle.load(f)
     p = run_params(run)
+    if not run.get("frames"):
+        print(f"| {path} | - | no frames in the pickle, skipped | - |")
+        continue
     rows = []
     for t, x, kinds, _temperature in run["frames"]:
         area, foot = largest_bubble_foot(x, kinds, p)

@@ -35,6 +35,9 @@ for path in args.runs:
         run = pickle.load(f)
     p = run_params(run)
     h, info = run["history"], run["info"]
+    if len(h.get("wall_profile", [])) == 0:
+        print(f"| {path} | - | - | no wall profile in the pickle (made before session 8), skipped |")
+        continue
     t = np.asarray(h["times"])
     profile = np.asarray(h["wall_profile"])  # cumulative [J/m] per l0 bin of x
     l0 = p.particle_spacing
