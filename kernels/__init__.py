@@ -56,7 +56,13 @@ from .pcg import (
     update_running,
     update_solution,
 )
-from .phase_change import PhaseChangeConstants, absorb_interface_heat, mirror_ghost_temperature  # issue 9
+from .phase_change import (  # issue 9
+    PhaseChangeConstants,
+    absorb_interface_heat,
+    interface_mirror_deposit,
+    interface_mirror_heat,
+    mirror_ghost_temperature,
+)
 from .potential_tension import apply_potential_tension  # issue 9, session 5: inter-particle potential
 from .pressure import (
     apply_surface_pressure,
@@ -101,6 +107,8 @@ __all__ = [
     "rasterise_void_distance",  # issue 9
     "remove_escaped_fluid",  # issue 9 (engineer C)
     "absorb_interface_heat",
+    "interface_mirror_deposit",
+    "interface_mirror_heat",
     "mirror_ghost_temperature",
     "compute_number_density_row_major",
     "multiply_pressure_matrix_row_major",

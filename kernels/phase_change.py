@@ -17,6 +17,8 @@ import warp as wp
 
 from .constants import FLUID
 from .inflow import INACTIVE, parked_position
+from .thermal import THERMAL_FIXED
+from .weight import weight
 
 wp.set_module_options({"enable_backward": False})
 
@@ -105,3 +107,107 @@ def mirror_ghost_temperature(
     temperature[g] = temperature[s]
     if kinds[s] == INACTIVE:
         conditions[g] = wp.int8(2)
+
+
+@wp.func
+def _add_compensated(temperature: wp.array[float], compensation: wp.array[float], i: int, increment: float):
+    """T_i += increment with the Kahan carry of eq. 3 (kernels.thermal.conduct_heat): the low-order part lost to
+    float32 rounding is kept in compensation[i] and added back next time."""
+    y = increment - compensation[i]
+    t = temperature[i] + y
+    compensation[i] = (t - temperature[i]) - y
+    temperature[i] = t
+
+
+@wp.func
+def _is_interface(
+    c: PhaseChangeConstants,
+    j: int,
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    interface: wp.array[wp.uint8],
+) -> bool:
+    if kinds[j] != FLUID or free_surface[j] == wp.uint8(0):
+        return False
+    return c.masked == 0 or interface[j] != wp.uint8(0)
+
+
+@wp.kernel
+def interface_mirror_heat(
+    c: PhaseChangeConstants,
+    radius: float,
+    n0: float,
+    rate_scale: float,
+    free_surface: wp.array[wp.uint8],
+    interface: wp.array[wp.uint8],
+    time_step: wp.array[float],
+    kinds: wp.array[wp.int8],
+    conditions: wp.array[wp.int8],
+    positions: wp.array[wp.vec3],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    temperature: wp.array[float],
+    compensation: wp.array[float],
+    mirror_heat: wp.array[float],
+    nearest: wp.array[wp.int32],
+):
+    """The vapour side of eq. 3's truncated sums near the interface (issue 9, session 10; opt-in
+    interface_thermal_mirror): a liquid particle i within r_e of an interface particle misses the pairs the
+    vapour has no particles for, the weight n0 - sum_j w_ij of its neighbourhood that eq. 3 does not see (fluid and
+    fixed-temperature walls are seen; adiabatic ones and the vapour are not). They enter as the mirror 2 T_sat - T_i
+    (the heated wall's image, kernels.thermal, applied about the interface at T_sat), so i loses
+    q_i = rho C_p V dt alpha 2d / (lambda n0) (n0 - sum_j w_ij) 2 (T_i - T_sat) [J] (rate_scale = alpha 2d /
+    (lambda n0)). T_i is updated in place (the term reads T_i only), Kahan-compensated with eq. 3's carry (the
+    decrement is often below T's float32 spacing, kernels.thermal); mirror_heat[i] = q_i and nearest[i] = the
+    nearest interface particle, which takes q_i (interface_mirror_deposit), so the heat reaches the interface rule
+    and becomes latent there. Interface particles themselves are the Dirichlet rows: left alone."""
+    i = wp.tid()
+    mirror_heat[i] = 0.0
+    nearest[i] = -1
+    if kinds[i] != FLUID or _is_interface(c, i, kinds, free_surface, interface):
+        return
+    xi = positions[i]
+    seen = float(0.0)
+    best = radius
+    k_best = int(-1)
+    for k in range(neighbor_counts[i]):
+        j = neighbors[k, i]
+        r = wp.length(positions[j] - xi)
+        w = weight(r, radius)
+        if w <= 0.0:
+            continue
+        if kinds[j] == FLUID or conditions[j] == THERMAL_FIXED:
+            seen += w
+        if r < best and _is_interface(c, j, kinds, free_surface, interface):
+            best = r
+            k_best = j
+    if k_best < 0:
+        return
+    deficit = wp.max(n0 - seen, 0.0)
+    q = c.heat_capacity * time_step[0] * rate_scale * deficit * 2.0 * (temperature[i] - c.saturation_temperature)
+    _add_compensated(temperature, compensation, i, -q / c.heat_capacity)
+    mirror_heat[i] = q
+    nearest[i] = k_best
+
+
+@wp.kernel
+def interface_mirror_deposit(
+    c: PhaseChangeConstants,
+    mirror_heat: wp.array[float],
+    nearest: wp.array[wp.int32],
+    neighbors: wp.array2d[wp.int32],
+    neighbor_counts: wp.array[wp.int32],
+    temperature: wp.array[float],
+    compensation: wp.array[float],
+):
+    """Interface particle k takes the mirror heat of the liquid particles whose nearest interface particle it is
+    (interface_mirror_heat), as sensible heat the interface rule (absorb_interface_heat) then turns into latent
+    heat: a gather over k's neighbours, so the sum is deterministic and the heat is conserved."""
+    k = wp.tid()
+    g = float(0.0)
+    for m in range(neighbor_counts[k]):
+        j = neighbors[m, k]
+        if nearest[j] == k:
+            g += mirror_heat[j]
+    if g != 0.0:
+        _add_compensated(temperature, compensation, k, g / c.heat_capacity)

@@ -139,7 +139,8 @@ def test_contact_angle_only_at_the_heated_wall():
             assert foot.all()
 
 
-def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat():
+@pytest.mark.parametrize("interface_mirror", [False, True])
+def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat(interface_mirror):
     # Eq. 3's pair terms are antisymmetric: the heat the bottom wall conducts into the liquid (its pair terms, summed
     # on the host each step, WallHeatMeter) is the rise of the liquid's sensible heat plus the latent heat taken at the
     # bubble's interface (side walls adiabatic, the open surface has no neighbours beyond). Tolerance: float32
@@ -147,7 +148,9 @@ def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat():
     # particle over the run) times rho C_p l0^2 = 0.0404 J/(m K),
     # plus the latent accumulators (float32 E_i <= rho h_fg l0^2 = 21.6 J/m, ulp 1.9e-6 J/m, one rounding per interface
     # particle per step), plus 1e-5 relative (the wall terms summed in float32 on the device, float64 here).
-    p = _params()
+    # interface_thermal_mirror (session 10) moves heat from the liquid near the bubble to its interface rows,
+    # Kahan-compensated like eq. 3, so the same bound holds.
+    p = _params(interface_thermal_mirror=interface_mirror)
     scene = build_scene("nucleate_boiling", p)
     s = MPSSolver(scene, p, device="cpu")
     h = run_boiling(s, end_time=4.0e-4)

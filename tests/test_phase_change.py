@@ -67,6 +67,28 @@ def test_stefan_front_follows_the_similarity_solution(stefan_run):
     assert np.all((rows >= 0.0) & (rows < 1.0 + st)), np.round(rows, 3)
 
 
+def test_interface_mirror_removes_the_contact_resistance(stefan_run):
+    # interface_thermal_mirror (issue 9, session 10): the vapour side's missing pairs within r_e of the interface
+    # enter eq. 3 as 2 T_sat - T_i, their heat going to the nearest interface particle. Without it the lag scales
+    # with r_e (2.45-2.77 / 1.54-1.75 / 0.65-0.79 l0 at r_e = 4 / 3.1 / 2.1 l0 over the second half); with it the
+    # lag is 0.98-1.15 / 0.76-0.94 / 0.62-0.75 l0, about r_e = 2.1 l0's whatever r_e (what is left is the rows' own
+    # offset: the interface row at T_sat holds the Dirichlet value half a spacing inside the liquid; docs/boiling.md,
+    # "The interface's conduction"). Bounds at r_e = 4 l0: the lag below 1.5 l0 over the second half, at least
+    # 1.2 l0 less than without, the growth rate within 2.5 % (measured -1.5 %, without -2.9 %), and the heat still
+    # conserved (the mirror heat moves from the liquid to the interface row): the same 1e-4 bound as above.
+    p = stefan_params(interface_thermal_mirror=True)
+    r = run_stefan(p, StefanOptions(height=100 * p.particle_spacing, superheat=400.0), end_time=15.0, samples=30)
+    l0 = r.spacing
+    half = r.times >= 0.5 * r.times[-1]
+    lag = (r.exact_front - r.front_energy) / l0
+    lag_without = (stefan_run.exact_front - stefan_run.front_energy) / l0
+    assert lag[half].max() < 1.5, np.round(lag, 2)
+    assert lag_without[half].min() - lag[half].max() > 1.2, (np.round(lag, 2), np.round(lag_without, 2))
+    slope = np.polyfit(np.sqrt(r.times[half]), r.front_energy[half], 1)[0]
+    assert abs(slope / (2.0 * r.stefan_lambda * math.sqrt(r.diffusivity)) - 1.0) < 0.025
+    assert np.abs(r.energy_error).max() < 1e-4
+
+
 def test_stefan_temperature_profile(stefan_run):
     # Against the exact profile moved by the measured lag (same front position): the discrete profile is steeper
     # only where the resistance layer is; bound 15 % of the superheat (measured 9.3 %), and within 1 % beyond

@@ -243,6 +243,11 @@ class MPSParams:
     (T_i - T_sat) / tau, i.e. a fraction min(1, dt / tau) per step (kernels.phase_change); 0 = all at once, the
     particle held at T_sat (engineer B's rule). tau = l0^2 / (2 alpha) is the conduction across the half spacing
     between a particle's centre and the interface (flux 2 k (T_i - T_sat) / l0 per interface length l0)."""
+    interface_thermal_mirror: bool = False
+    """Issue 9, session 10 (opt-in): eq. 3's pairs that the vapour has no particles for, within r_e of an interface
+    particle, enter as the mirror 2 T_sat - T_i, and the heat they take goes to the nearest interface particle
+    (kernels.phase_change.interface_mirror_heat; docs/boiling.md, "The interface's conduction"). Off: those pairs
+    are missing, a contact resistance of ~2 l0 at r_e = 4 l0 (the Stefan problem's lag)."""
     # -- issue 9, session 4: surface tension at water's own viscosity (docs/boiling.md, "Water's own viscosity").
     # Read only with surface_tension > 0; at 0 nothing is allocated or launched.
     interface_shifting: float = 0.0

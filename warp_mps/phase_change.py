@@ -98,14 +98,56 @@ class PhaseChangeStage:
         self.initial_fluid = fluid.copy()
         self.evaporated_count = 0
         """Particles evaporated so far (host count, updated by apply)."""
+        self._interface_mirror = None
+        if params.interface_thermal_mirror:  # issue 9, session 10: the vapour side of eq. 3's sums as a mirror
+            from .params import lattice_constants
+
+            lat = lattice_constants(params)
+            self._interface_mirror = (
+                float(thermal.constants.radius),
+                float(lat.n0_laplacian),
+                float(thermal.constants.diffusivity * thermal.constants.laplacian_scale),
+                wp.zeros(n, dtype=float, device=device),
+                wp.zeros(n, dtype=wp.int32, device=device),
+            )
         self._mirrors = None
         if spec is not None and spec.mirrors is not None:
             ghosts, sources = (np.asarray(a, np.int32) for a in spec.mirrors)
             self._mirrors = (wp.array(ghosts, device=device), wp.array(sources, device=device))
 
     def apply(self, solver) -> None:
-        """The interface rule after the step (T^{n+1}, flags of this step's eq. 11), then the mirrors."""
+        """The interface rule after the step (T^{n+1}, flags of this step's eq. 11; with interface_thermal_mirror the
+        vapour side's mirror heat first), then the mirrors."""
         th = solver.thermal
+        if self._interface_mirror is not None:
+            radius, n0, rate_scale, heat, nearest = self._interface_mirror
+            wp.launch(
+                K.interface_mirror_heat,
+                dim=solver.particle_count,
+                inputs=[
+                    self.constants,
+                    radius,
+                    n0,
+                    rate_scale,
+                    solver.free_surface,
+                    self.interface,
+                    solver._time_step,
+                    solver.kinds,
+                    th.conditions,
+                    solver.positions,
+                    solver.neighbors,
+                    solver.neighbor_counts,
+                ],
+                outputs=[th.temperature, th._compensation, heat, nearest],
+                device=self.device,
+            )
+            wp.launch(
+                K.interface_mirror_deposit,
+                dim=solver.particle_count,
+                inputs=[self.constants, heat, nearest, solver.neighbors, solver.neighbor_counts],
+                outputs=[th.temperature, th._compensation],
+                device=self.device,
+            )
         wp.launch(
             K.absorb_interface_heat,
             dim=solver.particle_count,
