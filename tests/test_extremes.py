@@ -188,6 +188,7 @@ BAD_PARAMS = {
     "compressibility": (-1e-9, "compressibility = -1e-09: allowed range is [0, 0.001]"),
     "minimum_pressure_gradient": (1, "minimum_pressure_gradient = 1: allowed values are True, False"),
     "clamp_negative_pressure": (None, "clamp_negative_pressure = None: allowed values are True, False"),
+    "interface_thermal_mirror": (1, "interface_thermal_mirror = 1: allowed values are True, False"),
     "clamp_interior_negative_pressure": (
         1,
         "clamp_interior_negative_pressure = 1: allowed values are True, False",

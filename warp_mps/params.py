@@ -469,6 +469,7 @@ class MPSParams:
             "collision",
             "stage_graphs",
             "mafl_limiter",
+            "interface_thermal_mirror",
         ):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")
