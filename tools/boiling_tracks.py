@@ -7,8 +7,9 @@ Prints, per run, the voids and slivers of the frames, the per-step detector's de
 departure event of the tracker: time, R_eq against Fritz's 0.5 fritz_departure_diameter(params, contact_angle), the
 rise, and the remnant left on the wall. The plot: R_eq of every track against time (one colour per track; stars:
 departures, open circles: the remnant at a departure; grey: the per-step largest void). Runs of the same wall
-temperature, angle, l0 and thermal wall are summed up as an ensemble at the end: how many depart, and the mean and
-spread of their first departures' time and R_eq; --ensemble-png draws each ensemble's R_eq curves in one panel.
+temperature, angle, l0 and thermal model (wall, interface mirror) are summed up as an ensemble at the end: how many
+depart, and the mean and spread of their first departures' time and R_eq; --ensemble-png draws each ensemble's R_eq
+curves in one panel.
 """
 
 import argparse
@@ -121,7 +122,8 @@ for path in args.runs:
             f"rise {d.rise_speed:.3f} m/s ({mm(d.rise):+.2f} mm to {mm(d.until):.1f} ms, "
             f"R_eq {mm(d.final_radius):.3f} mm there, {d.end}); remnant: {rem}"
         )
-    results.append((path, ra, tr, h, fritz, planar, angle, p.thermal_wall))
+    wall_model = p.thermal_wall + (" wall, interface mirror" if p.interface_thermal_mirror else " wall")
+    results.append((path, ra, tr, h, fritz, planar, angle, wall_model))
 
 # ensembles: runs of the same wall temperature, angle and l0 (e.g. steps that differ in the last digits: the growth of
 # the first 10-20 ms amplifies round-off, so one run's departure is a draw; docs/boiling.md, session 9)
@@ -133,7 +135,7 @@ groups = {k: v for k, v in groups.items() if len(v) >= 2}
 for (wall_c, angle, spacing, thermal_wall), runs in groups.items():
     first = [tr.departures[0] for tr, *_ in runs if tr.departures]
     line = (
-        f"== ensemble T_w = {wall_c:g} C, {angle:g} deg, l0 = {spacing}, {thermal_wall} wall: {len(first)} of "
+        f"== ensemble T_w = {wall_c:g} C, {angle:g} deg, l0 = {spacing}, {thermal_wall}: {len(first)} of "
         f"{len(runs)} runs depart"
     )
     if first:
@@ -203,7 +205,7 @@ if args.ensemble_png and groups:
         ax.axhline(mm(planar), color="k", ls=":", lw=0.8, label="2D contact-line balance")
         n = sum(bool(tr.departures) for tr, *_ in runs)
         ax.set_title(
-            f"T_w = {wall_c:g} C, l0 = {mm(spacing):g} mm, {thermal_wall} wall: {n} of {len(runs)} depart", fontsize=9
+            f"T_w = {wall_c:g} C, l0 = {mm(spacing):g} mm, {thermal_wall}: {n} of {len(runs)} depart", fontsize=9
         )
         ax.set_xlabel("t [ms]  (blue: runs that depart, star: departure)")
         ax.legend(fontsize=7, loc="lower right")
