@@ -8,7 +8,8 @@ departure event of the tracker: time, R_eq against Fritz's 0.5 fritz_departure_d
 rise, and the remnant left on the wall. The plot: R_eq of every track against time (one colour per track; stars:
 departures, open circles: the remnant at a departure; grey: the per-step largest void). Runs of the same wall
 temperature, angle, l0 and thermal model (wall, interface mirror) are summed up as an ensemble at the end: how many
-depart, and the mean and spread of their first departures' time and R_eq; --ensemble-png draws each ensemble's R_eq
+depart, and the mean and spread of their first departures' time and R_eq (of a bubble at least the placed one's
+radius: a smaller void that necks off is a fragment); --ensemble-png draws each ensemble's R_eq
 curves in one panel.
 """
 
@@ -18,7 +19,7 @@ import time
 
 import numpy as np
 
-from warp_mps.boiling import fritz_departure_diameter, planar_departure_radius
+from warp_mps.boiling import NucleateBoilingOptions, fritz_departure_diameter, planar_departure_radius
 from warp_mps.boiling_analysis import DEPARTURE_HOLD, departure, lattice_spacing, run_params
 from warp_mps.bubble_tracks import MAX_SPEED, track_bubbles
 
@@ -28,6 +29,13 @@ parser.add_argument("--png", default=None, help="plot of R_eq per track against 
 parser.add_argument("--hold", type=float, default=DEPARTURE_HOLD, help="[s] shortest final stretch off the wall")
 parser.add_argument("--max-speed", type=float, default=MAX_SPEED, help="[m/s] nearest-centroid fallback's reach")
 parser.add_argument("--plot-min-frames", type=int, default=2, help="tracks shorter than this: dots, not lines")
+parser.add_argument(
+    "--min-departure-radius",
+    type=float,
+    default=NucleateBoilingOptions().bubble_radius,
+    help="[m] ensembles count a run's first departure of at least this R_eq (a void smaller than the placed bubble "
+    "that necks off is a fragment, not the bubble)",
+)
 parser.add_argument(
     "--ensemble-png",
     default=None,
@@ -52,6 +60,11 @@ def off_stretches(h) -> str:
 
 def mm(x):
     return 1e3 * x
+
+
+def first_departure(tracks):
+    """The run's first departure of a bubble of at least --min-departure-radius, or None."""
+    return next((d for d in tracks.departures if d.radius >= args.min_departure_radius), None)
 
 
 results = []
@@ -133,7 +146,7 @@ for _path, ra, tr, h, fritz, planar, angle, thermal_wall in results:
     groups.setdefault(key, []).append((tr, fritz, planar, h))
 groups = {k: v for k, v in groups.items() if len(v) >= 2}
 for (wall_c, angle, spacing, thermal_wall), runs in groups.items():
-    first = [tr.departures[0] for tr, *_ in runs if tr.departures]
+    first = [d for d in (first_departure(tr) for tr, *_ in runs) if d is not None]
     line = (
         f"== ensemble T_w = {wall_c:g} C, {angle:g} deg, l0 = {spacing}, {thermal_wall}: {len(first)} of "
         f"{len(runs)} runs depart"
@@ -192,18 +205,18 @@ if args.ensemble_png and groups:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(groups), figsize=(4.6 * len(groups), 3.8), sharey=True, squeeze=False)
+    fig, axes = plt.subplots(1, len(groups), figsize=(5.4 * len(groups), 3.8), sharey=True, squeeze=False)
     for ax, ((wall_c, angle, spacing, thermal_wall), runs) in zip(axes[0], groups.items(), strict=True):
         fritz, planar = runs[0][1], runs[0][2]
         for tr, _, _, h in runs:
-            departs = bool(tr.departures)
+            d = first_departure(tr)
+            departs = d is not None
             ax.plot(mm(h["times"]), mm(h["radius"]), lw=1.0, color="tab:blue" if departs else "0.6", zorder=2 * departs)
             if departs:
-                d = tr.departures[0]
                 ax.plot(mm(d.time), mm(d.radius), "*", ms=11, color="k", mfc="gold", zorder=5)
         ax.axhline(mm(fritz), color="k", ls="--", lw=0.8, label=f"Fritz R_d ({angle:g} deg)")
         ax.axhline(mm(planar), color="k", ls=":", lw=0.8, label="2D contact-line balance")
-        n = sum(bool(tr.departures) for tr, *_ in runs)
+        n = sum(first_departure(tr) is not None for tr, *_ in runs)
         ax.set_title(
             f"T_w = {wall_c:g} C, l0 = {mm(spacing):g} mm, {thermal_wall}: {n} of {len(runs)} depart", fontsize=9
         )
