@@ -6,8 +6,8 @@
 For every frame of each run of tools/boiling_run.py: the largest bubble's void area A and foot width on the wall
 (warp_mps.boiling_analysis.largest_bubble_foot), and the angle in the liquid of the 2D circular cap with that area on
 that foot (apparent_contact_angle). Prints the median and range over time windows while the bubble touches the wall,
-then per run the departure (warp_mps.bubble_tracks), the widest foot of the first 5-30 ms and R_eq at 40 ms, and plots
-the angle against time with the set angle.
+then per run the first departure of at least the placed bubble's radius (warp_mps.bubble_tracks), the widest foot
+of the first 5-30 ms and R_eq at 40 ms, and plots the angle against time with the set angle.
 """
 
 import argparse
@@ -15,6 +15,7 @@ import pickle
 
 import numpy as np
 
+from warp_mps.boiling import NucleateBoilingOptions
 from warp_mps.boiling_analysis import apparent_contact_angle, largest_bubble_foot, run_params
 from warp_mps.bubble_tracks import track_bubbles
 
@@ -62,12 +63,14 @@ for path in args.runs:
     curves.append((name, set_angle, t, angle))
     early = (t >= 0.005) & (t <= 0.03)
     tracks = track_bubbles(run["frames"], p)
+    placed = NucleateBoilingOptions().bubble_radius  # a smaller void necking off is a fragment (boiling_tracks)
+    first = next((d for d in tracks.departures if d.radius >= placed), None)
     h = run["history"]
     k40 = min(np.searchsorted(h["times"], 0.04), len(h["times"]) - 1)
     summary.append(
         (
             f"{name} ({run['args']['wall']:g} C, {set_angle:g} deg)",
-            f"{1e3 * tracks.departures[0].time:.1f} ms" if tracks.departures else "none",
+            f"{1e3 * first.time:.1f} ms" if first is not None else "none",
             f"{1e3 * np.nanmax(foot[early]):.1f}" if np.isfinite(foot[early]).any() else "-",
             f"{1e3 * h['radius'][k40]:.3f}",
         )
