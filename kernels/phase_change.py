@@ -17,7 +17,7 @@ import warp as wp
 
 from .constants import FLUID
 from .inflow import INACTIVE, parked_position
-from .thermal import THERMAL_FIXED
+from .thermal import THERMAL_FIXED, ThermalConstants, compensated_add
 from .weight import weight
 
 wp.set_module_options({"enable_backward": False})
@@ -34,6 +34,21 @@ class PhaseChangeConstants:
     park_pitch: float  # [m], more than the search radius
     masked: int  # 1: only rows with interface[i] != 0 are interfaces (bubbles' surfaces, not the open surface)
     release_time: float  # tau [s]: the excess over T_sat goes at the fraction min(1, dt / tau) per step; 0: all at once
+
+
+@wp.func
+def _is_interface(
+    c: PhaseChangeConstants,
+    j: int,
+    kinds: wp.array[wp.int8],
+    free_surface: wp.array[wp.uint8],
+    interface: wp.array[wp.uint8],
+) -> bool:
+    """Particle j is an interface row: fluid on the free surface (eq. 11 flag) and, with c.masked, on a bubble's
+    surface (not the open one)."""
+    if kinds[j] != FLUID or free_surface[j] == wp.uint8(0):
+        return False
+    return c.masked == 0 or interface[j] != wp.uint8(0)
 
 
 @wp.kernel
@@ -62,9 +77,7 @@ def absorb_interface_heat(
     i = wp.tid()
     evaporated[i] = 0
     absorbed[i] = 0.0
-    if kinds[i] != FLUID or free_surface[i] == wp.uint8(0):
-        return
-    if c.masked != 0 and interface[i] == wp.uint8(0):
+    if not _is_interface(c, i, kinds, free_surface, interface):
         return
     # release_time > 0 (issue 9, engineer C): the excess leaves at the rate of conduction across the half spacing
     # to the interface, rho C_p V (T_i - T_sat) / tau, instead of all at once
@@ -111,31 +124,16 @@ def mirror_ghost_temperature(
 
 @wp.func
 def _add_compensated(temperature: wp.array[float], compensation: wp.array[float], i: int, increment: float):
-    """T_i += increment with the Kahan carry of eq. 3 (kernels.thermal.conduct_heat): the low-order part lost to
-    float32 rounding is kept in compensation[i] and added back next time."""
-    y = increment - compensation[i]
-    t = temperature[i] + y
-    compensation[i] = (t - temperature[i]) - y
+    """T_i += increment in place, with eq. 3's Kahan carry (kernels.thermal.compensated_add)."""
+    t, carry = compensated_add(temperature[i], compensation[i], increment)
+    compensation[i] = carry
     temperature[i] = t
-
-
-@wp.func
-def _is_interface(
-    c: PhaseChangeConstants,
-    j: int,
-    kinds: wp.array[wp.int8],
-    free_surface: wp.array[wp.uint8],
-    interface: wp.array[wp.uint8],
-) -> bool:
-    if kinds[j] != FLUID or free_surface[j] == wp.uint8(0):
-        return False
-    return c.masked == 0 or interface[j] != wp.uint8(0)
 
 
 @wp.kernel
 def interface_mirror_heat(
     c: PhaseChangeConstants,
-    radius: float,
+    thermal: ThermalConstants,
     n0: float,
     rate_scale: float,
     free_surface: wp.array[wp.uint8],
@@ -156,17 +154,19 @@ def interface_mirror_heat(
     vapour has no particles for, the weight n0 - sum_j w_ij of its neighbourhood that eq. 3 does not see (fluid and
     fixed-temperature walls are seen; adiabatic ones and the vapour are not). They enter as the mirror 2 T_sat - T_i
     (the heated wall's image, kernels.thermal, applied about the interface at T_sat), so i loses
-    q_i = rho C_p V dt alpha 2d / (lambda n0) (n0 - sum_j w_ij) 2 (T_i - T_sat) [J] (rate_scale = alpha 2d /
-    (lambda n0)). T_i is updated in place (the term reads T_i only), Kahan-compensated with eq. 3's carry (the
-    decrement is often below T's float32 spacing, kernels.thermal); mirror_heat[i] = q_i and nearest[i] = the
-    nearest interface particle, which takes q_i (interface_mirror_deposit), so the heat reaches the interface rule
-    and becomes latent there. Interface particles themselves are the Dirichlet rows: left alone."""
+    q_i = rho C_p V dt alpha 2d / (lambda n0) (n0 - sum_j w_ij) 2 (T_i - T_sat) [J] (eq. 3's radius from `thermal`,
+    rate_scale = its alpha 2d / (lambda n0), n0 of eq. 8's radius). T_i is updated in place (the term reads T_i only),
+    Kahan-compensated with eq. 3's carry (the decrement is often below T's float32 spacing); mirror_heat[i] = q_i
+    and nearest[i] = the nearest interface particle, which takes q_i (interface_mirror_deposit), so the heat
+    reaches the interface rule and becomes latent there. Interface particles themselves are the Dirichlet rows:
+    left alone."""
     i = wp.tid()
     mirror_heat[i] = 0.0
     nearest[i] = -1
     if kinds[i] != FLUID or _is_interface(c, i, kinds, free_surface, interface):
         return
     xi = positions[i]
+    radius = thermal.radius
     seen = float(0.0)
     best = radius
     k_best = int(-1)

@@ -34,6 +34,15 @@ class ThermalConstants:
     source_rate: float  # S / (rho C_p) [K/s]
 
 
+@wp.func
+def compensated_add(value: float, carry: float, increment: float):
+    """(value + increment, the new carry) by Kahan summation: the low-order part float32 loses in the sum is kept in
+    the carry and taken off the next increment (eq. 3's increments are often below T's float32 spacing)."""
+    y = increment - carry
+    t = value + y
+    return t, (t - value) - y
+
+
 @wp.kernel
 def conduct_heat(
     c: ThermalConstants,
@@ -77,9 +86,8 @@ def conduct_heat(
                 if c.wall_model == 1 and conditions[j] == THERMAL_FIXED:
                     tj = 2.0 * tj - ti  # the paper's no-slip mirror (2.5) applied to T
                 s += (tj - ti) * w
-    y = dt * (c.diffusivity * c.laplacian_scale * s + c.source_rate) - compensation[i]
-    t_new = ti + y
-    compensation_out[i] = (t_new - ti) - y
+    t_new, carry = compensated_add(ti, compensation[i], dt * (c.diffusivity * c.laplacian_scale * s + c.source_rate))
+    compensation_out[i] = carry
     temperature_out[i] = t_new
 
 
@@ -149,11 +157,11 @@ def conduct_heat_least_squares(
             if w > 0.0:
                 lap += wp.dot(fit_basis(d, c.dim), z) * w * (temperature[j] - ti)
     lap = lap * inv * inv
-    y = dt * (c.diffusivity * lap + c.source_rate) - compensation[i]
+    increment = dt * (c.diffusivity * lap + c.source_rate)
     if ok == 0:
-        y = dt * c.source_rate - compensation[i]
-    t_new = ti + y
-    compensation_out[i] = (t_new - ti) - y
+        increment = dt * c.source_rate
+    t_new, carry = compensated_add(ti, compensation[i], increment)
+    compensation_out[i] = carry
     temperature_out[i] = t_new
 
 

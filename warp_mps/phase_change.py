@@ -102,13 +102,10 @@ class PhaseChangeStage:
         if params.interface_thermal_mirror:  # issue 9, session 10: the vapour side of eq. 3's sums as a mirror
             from .params import lattice_constants
 
-            lat = lattice_constants(params)
             self._interface_mirror = (
-                float(thermal.constants.radius),
-                float(lat.n0_laplacian),
-                float(thermal.constants.diffusivity * thermal.constants.laplacian_scale),
-                wp.zeros(n, dtype=float, device=device),
-                wp.zeros(n, dtype=wp.int32, device=device),
+                float(lattice_constants(params).n0_laplacian),
+                wp.zeros(n, dtype=float, device=device),  # q_i, the heat each liquid particle gives its mirror
+                wp.zeros(n, dtype=wp.int32, device=device),  # the interface particle that takes it
             )
         self._mirrors = None
         if spec is not None and spec.mirrors is not None:
@@ -120,15 +117,15 @@ class PhaseChangeStage:
         vapour side's mirror heat first), then the mirrors."""
         th = solver.thermal
         if self._interface_mirror is not None:
-            radius, n0, rate_scale, heat, nearest = self._interface_mirror
+            n0, heat, nearest = self._interface_mirror
             wp.launch(
                 K.interface_mirror_heat,
                 dim=solver.particle_count,
                 inputs=[
                     self.constants,
-                    radius,
+                    th.constants,
                     n0,
-                    rate_scale,
+                    float(th.constants.diffusivity) * float(th.constants.laplacian_scale),  # alpha 2d / (lambda n0)
                     solver.free_surface,
                     self.interface,
                     solver._time_step,
