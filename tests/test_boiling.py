@@ -184,17 +184,12 @@ def test_heated_wall_conducts_the_boundary_layers_heat_away_from_the_bubble(wall
     # error for the first rows (exact only for the wall particle at the fluid particle's own depth) plus the side
     # walls' adiabatic cut within r_e of the bins. The wall particles at their own T_w put the Dirichlet condition
     # ~0.8 l0 below the surface (docs/mafl.md) and start at half the flux: < 0.6 of it (not the scene's choice).
-    from warp_mps.boiling_analysis import waiting_heat
+    from warp_mps.boiling_analysis import far_wall_heat_ratio
 
     p = _params(thermal_wall=wall)
     scene = build_scene("nucleate_boiling", p)
     h = run_boiling(MPSSolver(scene, p, device="cpu"), end_time=2.0e-3)
-    l0 = p.particle_spacing
-    profile = np.asarray(h.wall_profile[-1]) / l0  # [J/m^2] per l0 bin of x
-    x = (np.arange(profile.size) + 0.5) * l0
-    far = np.abs(x - scene.info["bubble_centre"][0]) > 2.0e-3
-    t_w, dT = scene.info["waiting_time"], 14.0
-    ratio = profile[far].mean() / (waiting_heat(p, dT, t_w + h.times[-1]) - waiting_heat(p, dT, t_w))
+    ratio = far_wall_heat_ratio(h.wall_profile[-1], h.times[-1], p, scene.info, 14.0, distance=2.0e-3)[0]
     if wall == "mirror":
         assert abs(ratio - 1.0) < 0.05, ratio
     else:

@@ -63,8 +63,7 @@ for path in args.runs:
     curves.append((name, set_angle, t, angle))
     early = (t >= 0.005) & (t <= 0.03)
     tracks = track_bubbles(run["frames"], p)
-    placed = NucleateBoilingOptions().bubble_radius  # a smaller void necking off is a fragment (boiling_tracks)
-    first = next((d for d in tracks.departures if d.radius >= placed), None)
+    first = tracks.first_departure(NucleateBoilingOptions().bubble_radius)  # as tools/boiling_tracks.py counts
     h = run["history"]
     k40 = min(np.searchsorted(h["times"], 0.04), len(h["times"]) - 1)
     summary.append(

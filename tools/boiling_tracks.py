@@ -64,7 +64,7 @@ def mm(x):
 
 def first_departure(tracks):
     """The run's first departure of a bubble of at least --min-departure-radius, or None."""
-    return next((d for d in tracks.departures if d.radius >= args.min_departure_radius), None)
+    return tracks.first_departure(args.min_departure_radius)
 
 
 results = []

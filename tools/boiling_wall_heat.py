@@ -16,7 +16,7 @@ import pickle
 import numpy as np
 
 from warp_mps.boiling import NucleateBoilingOptions
-from warp_mps.boiling_analysis import run_params, waiting_heat
+from warp_mps.boiling_analysis import far_wall_heat_ratio, run_params
 
 parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
 parser.add_argument("runs", nargs="+", help="pickles of tools/boiling_run.py")
@@ -39,15 +39,10 @@ for path in args.runs:
         print(f"| {path} | - | - | no wall profile in the pickle (made before session 8), skipped |")
         continue
     t = np.asarray(h["times"])
-    profile = np.asarray(h["wall_profile"])  # cumulative [J/m] per l0 bin of x
-    l0 = p.particle_spacing
-    x = (np.arange(profile.shape[1]) + 0.5) * l0
-    far = np.abs(x - info["bubble_centre"][0]) > args.distance
-    t_w = info["waiting_time"]
     bulk = NucleateBoilingOptions().bulk_temperature  # tools/boiling_run.py keeps the scene's bulk (96 C)
     d_t = run["args"]["wall"] + 273.15 - bulk  # T_w - T_b [K]
-    reference = np.array([waiting_heat(p, d_t, t_w + s) - waiting_heat(p, d_t, t_w) for s in t])
-    ratio = np.divide(profile[:, far].mean(axis=1) / l0, reference, out=np.full(t.size, np.nan), where=reference > 0)
+    ratio = far_wall_heat_ratio(h["wall_profile"], t, p, info, d_t, distance=args.distance)
+    l0 = p.particle_spacing
     cells = []
     for s in args.times:
         k = np.searchsorted(t, s)

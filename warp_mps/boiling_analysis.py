@@ -50,6 +50,7 @@ __all__ = [
     "waiting_heat",
     "BoilingCycle",
     "equivalent_radius",
+    "far_wall_heat_ratio",
     "touches_wall",
     "departure",
     "WallHeatMeter",
@@ -300,6 +301,24 @@ def waiting_heat(params: MPSParams, superheat_bulk: float, waiting: float) -> fl
         * superheat_bulk
         * math.sqrt(waiting / (math.pi * thermal_diffusivity(params)))
     )
+
+
+def far_wall_heat_ratio(wall_profile, times, params: MPSParams, info: dict, superheat_bulk: float, distance=2.0e-3):
+    """The heated wall's cumulative heat [J/m^2] over its l0 bins farther than `distance` [m] from the bubble's axis
+    (run_boiling's wall_profile rows, bin k covering [k l0, (k + 1) l0)), over the waiting period's half space's
+    waiting_heat(t_w + t) - waiting_heat(t_w) for the same time t since the bubble was placed (docs/boiling.md, "The
+    heated wall's conduction"); one ratio per row of wall_profile and entry of times, nan at t = 0. info: the
+    scene's (waiting_time, bubble_centre); superheat_bulk = T_w - T_b [K]."""
+    profile = np.atleast_2d(np.asarray(wall_profile, dtype=np.float64))
+    t = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    l0 = params.particle_spacing
+    x = (np.arange(profile.shape[1]) + 0.5) * l0
+    far = np.abs(x - info["bubble_centre"][0]) > distance
+    t_w = info["waiting_time"]
+    reference = np.array(
+        [waiting_heat(params, superheat_bulk, t_w + s) - waiting_heat(params, superheat_bulk, t_w) for s in t]
+    )
+    return np.divide(profile[:, far].mean(axis=1) / l0, reference, out=np.full(t.size, np.nan), where=reference > 0)
 
 
 @dataclass

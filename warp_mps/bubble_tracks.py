@@ -208,6 +208,11 @@ class BubbleTracks:
     def times(self) -> np.ndarray:
         return np.array([f.time for f in self.frames])
 
+    def first_departure(self, min_radius: float = 0.0) -> Departure | None:
+        """The first departure of a void of R_eq >= min_radius [m], or None (a void smaller than the bubble the
+        scene placed that necks off is a fragment, not the bubble: tools/boiling_tracks.py)."""
+        return next((d for d in self.departures if d.radius >= min_radius), None)
+
 
 def track_bubbles(
     frames, params: MPSParams, *, hold: float = DEPARTURE_HOLD, max_speed: float = MAX_SPEED, minimum_area=None
