@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import warp as wp
 
-from warp_mps import MPSParams, MPSSolver, build_scene
+from warp_mps import MPSParams, MPSSolver, ParameterError, build_scene
 from warp_mps.bubbles import find_voids, nose_radius, settled, with_bubbles
 
 wp.config.log_level = wp.LOG_WARNING
@@ -126,6 +126,31 @@ def test_bubble_at_depth_holds_its_hydrostatic_pressure(settled_tank):
         v = find_voids(plain.positions.numpy()[kinds != 3], p)
         volumes.append(sum(v.volumes.values()))
     assert min(volumes) < 0.6 * v0, f"P = 0 void: V / V_0 = {min(volumes) / v0:.3f}"
+
+
+def test_capsule_bubble_starts_at_the_set_breathing_excess(settled_tank):
+    # A capsule (with_bubbles' third entry: tools/taylor_bubble.py's elongated bubble), radius 6 mm, straight part
+    # 20 mm: the particles cut are those within the radius of its axis, N l0^2 = pi r^2 + 2 r s = 353 mm^2 up to
+    # the lattice's staircase (bound: one spacing around the perimeter, 2 pi r + 2 s = 78 mm, l0 / 2 deep). A
+    # negative BubbleSpec.breathing_excess dp (taylor_run's -rho g L / 2: the nose's hydrostatic pressure) holds at
+    # the first step exactly: p_b = p_h(centroid) + dp (float64 arithmetic of the breathing law; bound 1e-9 p_b).
+    import dataclasses
+
+    p, scene = settled_tank
+    r, s = 0.006, 0.02
+    cut = with_bubbles(scene, p, [((0.04, 0.05), r, s)], surface_level=0.1)
+    area = cut.info["removed"] * L0**2
+    exact = math.pi * r * r + 2.0 * r * s
+    assert abs(area - exact) < 0.5 * L0 * (2.0 * math.pi * r + 2.0 * s), (area, exact)
+    dp = -p.density * p.gravity * (0.5 * s + r)
+    cut.bubbles = [dataclasses.replace(b, breathing_excess=dp) for b in cut.bubbles]
+    solver = MPSSolver(cut, p, device="cpu")
+    solver.step()
+    (b,) = solver.bubbles.bubbles.values()
+    expected = solver.bubbles.hydrostatic_pressure(b.centroid[1]) + dp
+    assert abs(b.pressure - expected) < 1e-9 * b.pressure, (b.pressure, expected)
+    with pytest.raises(ParameterError, match="length"):
+        with_bubbles(scene, p, [((0.04, 0.05), r, -0.01)])
 
 
 def test_vapour_mass_is_conserved_as_bubbles_rise_split_and_vent(settled_tank):
@@ -289,3 +314,51 @@ def test_nose_radius_of_a_lattice_cap(radius_cells, tolerance):
             inside = (x * x + y * y < radius_cells**2) & (y > radius_cells * math.cos(angle))
             measured = nose_radius(np.stack([i[inside], j[inside]], axis=1), 1.0)
             assert abs(measured / radius_cells - 1.0) < tolerance, (ox, oy, measured)
+
+
+def test_surface_gradient_matrix_is_exact_for_a_linear_pressure_under_a_roof(device, lattice, neighbor_list):
+    # A liquid lattice whose bottom row is the roof over gas (free surface, no neighbours below), P linear. Reference:
+    # the corrective matrix (kernels.bubbles.correct_surface_particle) makes the gradient exact for any linear P on
+    # any neighbourhood with det M >= 0.1, so on the roof row and its corners it must return a to float32 rounding:
+    # each of <= 30 terms rounds by ~8 u of |dP| w / r <= |a| r_e, times |M^-1| <= 4 at a corner. Eq. 6 with P_i (the
+    # same kernel without the matrix) sees only the upper half of the neighbourhood: its normal component must read
+    # 0.3-0.7 of a_y there, or this test could not tell the two apart.
+    from warp_mps import kernels
+    from warp_mps.params import lattice_sums
+
+    spacing, rho, dt, count = 2.0**-6, 1000.0, 2.0**-10, 13
+    p = MPSParams(dim=2, particle_spacing=spacing)
+    c = MPSSolver(build_scene("dam_break", p, depth=4 * spacing), p, device="cpu").constants  # set-up only
+    points, idx = lattice(2, count, spacing)
+    re = p.radius_gradient * spacing
+    neighbors, counts = neighbor_list(points, max(p.radius_laplacian, p.radius_gradient) * spacing + 1e-9, device,
+                                      4 * lattice_sums(2, p.radius_laplacian)[0] + 8)  # fmt: skip
+    a = np.array([0.75, -1.25, 0.0]) * 1024.0
+    pressure = points @ a + 4096.0
+    n = len(points)
+    roof = idx[:, 1] == 0
+    surface = roof | (idx[:, 0] == 0) | (idx[:, 0] == count - 1) | (idx[:, 1] == count - 1)
+    x = wp.array(points.astype(np.float32), dtype=wp.vec3, device=device)
+    zero = wp.zeros_like(x)
+
+    def gradient(matrix: int) -> np.ndarray:
+        out_x, out_v = wp.zeros_like(x), wp.zeros_like(x)
+        wp.launch(kernels.apply_pressure_gradient_gas, dim=n, inputs=[c, x, zero, wp.array(pressure.astype(
+            np.float32), dtype=float, device=device), wp.zeros(n, dtype=wp.int8, device=device), wp.array(
+            surface.astype(np.uint8), device=device), neighbors, counts, wp.array([dt, 1.0 / dt**2], dtype=float,
+            device=device), matrix], outputs=[out_x, out_v], device=device)  # fmt: skip
+        return -out_v.numpy().astype(np.float64) * rho / dt
+
+    margin = math.ceil(p.radius_gradient)
+    mid_roof = roof & (idx[:, 0] >= margin) & (idx[:, 0] < count - margin)
+    corner = roof & (idx[:, 0] == 0)
+    tol = 4 * 30 * 8 * U32_BOUND * np.abs(a).max() * re / spacing * 2 / c.n0_gradient
+    corrected = gradient(1)
+    checked = mid_roof | corner
+    np.testing.assert_allclose(corrected[checked, :2], np.broadcast_to(a[:2], (int(checked.sum()), 2)), atol=tol)
+    plain = gradient(0)
+    ratio = plain[mid_roof, 1] / a[1]
+    assert np.all((ratio > 0.3) & (ratio < 0.7)), ratio
+
+
+U32_BOUND = 2.0**-24

@@ -67,7 +67,7 @@ def test_stefan_front_follows_the_similarity_solution(stefan_run):
     assert np.all((rows >= 0.0) & (rows < 1.0 + st)), np.round(rows, 3)
 
 
-def test_interface_mirror_removes_the_contact_resistance(stefan_run):
+def test_interface_mirror_removes_the_contact_resistance(stefan_run, device):
     # interface_thermal_mirror (issue 9, session 10): the vapour side's missing pairs within r_e of the interface
     # enter eq. 3 as 2 T_sat - T_i, their heat going to the nearest interface particle. Without it the lag scales
     # with r_e (2.45-2.77 / 1.54-1.75 / 0.65-0.79 l0 at r_e = 4 / 3.1 / 2.1 l0 over the second half); with it the
@@ -75,9 +75,11 @@ def test_interface_mirror_removes_the_contact_resistance(stefan_run):
     # offset: the interface row at T_sat holds the Dirichlet value half a spacing inside the liquid; docs/boiling.md,
     # "The interface's conduction"). Bounds at r_e = 4 l0: the lag below 1.5 l0 over the second half, at least
     # 1.2 l0 less than without, the growth rate within 2.5 % (measured -1.5 %, without -2.9 %), and the heat still
-    # conserved (the mirror heat moves from the liquid to the interface row): the same 1e-4 bound as above.
+    # conserved (the mirror heat moves from the liquid to the interface row): the same 1e-4 bound as above. On every
+    # device (the mirror's gather kernels), against the CPU run without it.
     p = stefan_params(interface_thermal_mirror=True)
-    r = run_stefan(p, StefanOptions(height=100 * p.particle_spacing, superheat=400.0), end_time=15.0, samples=30)
+    options = StefanOptions(height=100 * p.particle_spacing, superheat=400.0)
+    r = run_stefan(p, options, end_time=15.0, samples=30, device=device)
     l0 = r.spacing
     half = r.times >= 0.5 * r.times[-1]
     lag = (r.exact_front - r.front_energy) / l0

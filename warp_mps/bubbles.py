@@ -44,8 +44,9 @@ class BubbleSpec:
     pressure: float
     """Initial absolute pressure p_b [Pa]: with V_b measured at the first step it sets m_v = p_b V_b / (R_v T_sat)."""
     breathing_excess: float = 0.0
-    """dp [Pa] the breathing law is to hold at the first step's volume (issue 9, engineer C: the Laplace jump
-    sigma / R_0 of a bubble placed in liquid at the hydrostatic pressure): m_v is set so that V_eq = V_b / (1 - dp / K),
+    """dp [Pa] (either sign) the breathing law is to hold at the first step's volume (issue 9, engineer C: the Laplace
+    jump sigma / R_0 of a bubble placed in liquid at the hydrostatic pressure; taylor_run: -rho g L / 2, the nose's
+    hydrostatic pressure): m_v is set so that V_eq = V_b / (1 - dp / K),
     i.e. p_b = p_h + dp at V_b, instead of V_eq = V_b (p_b = p_h: the void then shrinks until K (V_eq - V_b) / V_eq =
     sigma / R, a 20 % deficit at R_0 = 0.3 mm, K = 1000 Pa). 0: m_v from `pressure` alone."""
 
@@ -223,7 +224,7 @@ class VapourBubbles:
             ph = self.hydrostatic_pressure(b.centroid[1])
             if b.initial_pressure is not None:
                 b.vapour_mass, b.initial_pressure = b.initial_pressure * b.volume / self.gas, None
-                if b.initial_excess > 0.0:  # V_eq = V_b / (1 - dp / K): the breathing law holds p_h + dp at V_b
+                if b.initial_excess != 0.0:  # V_eq = V_b / (1 - dp / K): the breathing law holds p_h + dp at V_b
                     b.vapour_mass = ph * b.volume / (self.gas * (1.0 - b.initial_excess / p.bubble_stiffness))
             mass = max(b.vapour_mass, 0.0)  # < 0: the interface rows condensed more than the vapour held
             b.gas_pressure = mass * self.gas / b.volume if b.volume > 0 else p.ambient_pressure
@@ -407,7 +408,9 @@ def with_bubbles(scene, params: MPSParams, bubbles, *, surface_level: float | No
     Args:
         scene: a Scene with fluid (e.g. still_water).
         params: the run's parameters (gravity, density, ambient pressure).
-        bubbles: [(centre (d,), radius)] [m]: fluid particles whose centre lies within radius of centre leave.
+        bubbles: [(centre (d,), radius)] or [(centre, radius, length)] [m]: fluid particles whose centre lies
+            within radius of centre leave; with a length, within radius of the vertical segment of that length
+            centred on centre (a capsule: tools/taylor_bubble.py's elongated bubble).
         surface_level: height of the open free surface [m] for the hydrostatic initial pressure; None: the top
             fluid row + l0/2.
 
@@ -421,12 +424,17 @@ def with_bubbles(scene, params: MPSParams, bubbles, *, surface_level: float | No
         surface_level = float(scene.positions[fluid, 1].max()) + 0.5 * l0
     g = params.gravity if "gravity" in scene.physics else 0.0
     specs = []
-    for centre, radius in bubbles:
+    for centre, radius, *rest in bubbles:
         c = np.zeros(3)
         c[: params.dim] = centre
         if radius < l0:
             raise ParameterError(f"bubble radius = {radius!r}: must be >= one particle spacing ({l0:g} m)")
-        inside = fluid & (np.linalg.norm(scene.positions.astype(np.float64) - c, axis=1) < radius)
+        half = 0.5 * float(rest[0]) if rest else 0.0
+        if half < 0.0:
+            raise ParameterError(f"bubble length = {rest[0]!r}: must be >= 0")
+        offset = scene.positions.astype(np.float64) - c
+        offset[:, 1] -= np.clip(offset[:, 1], -half, half)  # to the nearest point of the capsule's axis
+        inside = fluid & (np.linalg.norm(offset, axis=1) < radius)
         keep &= ~inside
         depth = surface_level - c[1]
         specs.append(BubbleSpec(tuple(c[: params.dim]), radius, params.ambient_pressure + params.density * g * depth))
@@ -604,6 +612,119 @@ def rise_run(
         "rise_velocity": float(np.mean(velocity[window])) if window.any() else float("nan"),
         "median_nose_radius": median_nose,
         "reference": 0.5 * float(np.sqrt(p.gravity * median_nose)),
+        "steps": steps,
+        "frames": snaps,
+    }
+
+
+TAYLOR_FROUDE_2D = 0.23
+"""U / sqrt(g h) of a long 2D bubble rising in a vertical channel of width h filled with liquid at rest, inviscid,
+as surface tension tends to 0 (Garabedian 1957, Proc. R. Soc. A 241; Birkhoff & Carter 1957; Vanden-Broeck 1984,
+Phys. Fluids 27: the selected solution, whose profile agrees with experiment)."""
+
+
+def nose_height(cells: np.ndarray, cell: float) -> float:
+    """Height [m] of a bubble's top: the upper face of its highest void cell."""
+    return float((cells[:, 1].max() + 1) * cell)
+
+
+def taylor_run(
+    *,
+    spacing: float = 0.001,
+    width: float = 0.024,
+    depth: float = 0.24,
+    bubble_width: float = 0.7,
+    bubble_length: float = 2.0,
+    bottom: float = 1.0,
+    settle: float = 0.2,
+    end_time: float = 0.6,
+    time_step_max: float = 4.0e-4,
+    fit_start: float = 0.15,
+    surface_gap: float = 1.5,
+    frames: int = 0,
+    device="cpu",
+    changes: dict | None = None,
+    stop=None,
+) -> dict:
+    """A long 2D bubble rising in a vertical channel of width h = `width` [m] filled `depth` [m] deep with water at
+    100 C (rise_tank's), against U = TAYLOR_FROUDE_2D sqrt(g h) (issue 9, item 5).
+
+    The bubble is a capsule (with_bubbles) bubble_width h wide and bubble_length h long (its straight part plus its
+    two round ends), its bottom `bottom` h above the bed, cut into the tank after `settle` [s] of settling with the
+    rise's parameters. Its vapour starts at the nose's hydrostatic pressure (BubbleSpec.breathing_excess = -rho g
+    length / 2, the nose's height above the centre), which is the bubble's pressure in the steady rise: the liquid
+    column above the nose rests on it. The nose height (nose_height) is fitted by a straight line from
+    fit_start [s] until the nose comes within surface_gap h of the open surface or the bubble splits (a second void
+    of more than 10 % of the largest) or end_time: its slope is the rise velocity. `changes`: MPSParams fields for the
+    settling and the rise; stop: as rise_run's.
+
+    Returns histories (times, nose, volume, count, second_volume), the fit (window mask, rise_velocity, its
+    residual rms [m]), reference = TAYLOR_FROUDE_2D sqrt(g h), steps and `frames` snapshots (time, positions, kinds).
+    """
+    from .solver import MPSSolver
+
+    scene, p = rise_tank(spacing, width=width, depth=depth, time_step_max=time_step_max, changes=changes)
+    if not 0.0 < bubble_width < 1.0:
+        raise ParameterError(f"bubble_width = {bubble_width!r}: must lie in (0, 1) (a fraction of the channel)")
+    radius = 0.5 * bubble_width * width
+    length = bubble_length * width
+    if length < 2.0 * radius:
+        raise ParameterError(f"bubble_length = {bubble_length!r}: must be >= bubble_width (the two round ends)")
+    centre_y = bottom * width + 0.5 * length
+    if centre_y + 0.5 * length + surface_gap * width >= depth:
+        raise ParameterError(f"depth = {depth!r}: the bubble's top must lie more than surface_gap h below the surface")
+    scene = settled(scene, p, duration=settle, device=device)
+    straight = length - 2.0 * radius
+    scene = with_bubbles(scene, p, [((0.5 * width, centre_y), radius, straight)], surface_level=depth)
+    g = p.gravity
+    nose_above_centre = 0.5 * length
+    scene.bubbles = [dataclasses.replace(b, breathing_excess=-p.density * g * nose_above_centre) for b in scene.bubbles]
+    solver = MPSSolver(scene, p, device=device)
+    cell = p.bubble_cell_ratio * spacing
+    times, nose, volume, count, second, snaps = [], [], [], [], [], []
+    frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
+    steps = 0
+    while solver.time < end_time - 1e-12:
+        solver.step()
+        steps += 1
+        bubbles = solver.bubbles.bubbles
+        if not bubbles:
+            break
+        big = max(bubbles.values(), key=lambda b: b.volume)
+        times.append(solver.time)
+        nose.append(nose_height(big.cells, cell))
+        volume.append(big.volume)
+        count.append(len(bubbles))
+        second.append(sorted(b.volume for b in bubbles.values())[-2] if len(bubbles) > 1 else 0.0)
+        if frame_times and solver.time >= frame_times[0] - 1e-12:
+            frame_times.pop(0)
+            snap = solver.snapshot()
+            snaps.append((solver.time, snap["positions"], snap["kinds"]))
+        if stop is not None and stop():
+            break
+        if nose[-1] > depth - surface_gap * width:
+            break
+    times, nose = np.array(times), np.array(nose)
+    volume, count, second = np.array(volume), np.array(count), np.array(second)
+    ok = second <= 0.1 * volume
+    end = int(np.argmin(ok)) if not ok.all() else len(ok)
+    window = np.zeros(len(times), bool)
+    window[:end] = times[:end] >= fit_start
+    velocity, rms = float("nan"), float("nan")
+    if window.sum() >= 5:
+        slope, intercept = np.polyfit(times[window], nose[window], 1)
+        velocity = float(slope)
+        rms = float(np.sqrt(np.mean((nose[window] - (slope * times[window] + intercept)) ** 2)))
+    return {
+        "times": times,
+        "nose": nose,
+        "volume": volume,
+        "count": count,
+        "second_volume": second,
+        "window": window,
+        "rise_velocity": velocity,
+        "fit_rms": rms,
+        "reference": TAYLOR_FROUDE_2D * float(np.sqrt(g * width)),
         "steps": steps,
         "frames": snaps,
     }

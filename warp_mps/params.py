@@ -193,6 +193,11 @@ class MPSParams:
     Session 9 (docs/stability.md): for still or slow scenes only. It quiets still water (pressure scatter 12.5 -> 2 %)
     but a sloshing wave runs 18-23 % fast with it and the dam break's column drains late; and damping cannot make
     the mode neutral (a creep of 0.1-0.8 % a step remains in the linearised step)."""
+    surface_gradient_matrix: bool = False
+    """Issue 9, session 11: with bubbles or surface tension, eq. 6 at free-surface particles (with their own P_i)
+    through the corrective matrix M_i = d / n0 sum_j w r_ij r_ij^T / |r_ij|^2 (Randles & Libersky 1996; Khayyer &
+    Gotoh 2011), exact for a linear P on the one-sided neighbourhood (kernels.bubbles.correct_surface_particle).
+    Eq. 6's sum sees about half of the normal gradient there, which leaves a bubble's roof held by half of rho g."""
     velocity_filter_order: int = 1
     """1: the filter above, u += EPS L u; 2: u -= EPS L (L u), L the same pair operator (a hyperviscosity). Session 9:
     on a still lattice tank (tools/projection_gain.py) order 2 at EPS 0.3 damps the column-alternating mode as order 1
@@ -470,6 +475,7 @@ class MPSParams:
             "stage_graphs",
             "mafl_limiter",
             "interface_thermal_mirror",
+            "surface_gradient_matrix",
         ):
             if not isinstance(getattr(self, name), bool):
                 raise ParameterError(f"{name} = {getattr(self, name)!r}: allowed values are True, False")

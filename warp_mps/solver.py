@@ -757,7 +757,7 @@ class MPSSolver:
         kernel, surface = K.apply_pressure_gradient, []
         if self.bubbles is not None or self.surface_tension is not None:
             # eq. 6 with P_i kept at surface particles: a gas pressure (bubbles) or sigma kappa (surface tension)
-            # on the Dirichlet rows (issue 9, kernels.bubbles)
+            # on the Dirichlet rows (issue 9, kernels.bubbles), optionally through the corrective matrix
             kernel, surface = K.apply_pressure_gradient_gas, [self.free_surface]
         wp.launch(
             kernel,
@@ -772,6 +772,7 @@ class MPSSolver:
                 self.neighbors,
                 self.neighbor_counts,
                 self._time_step,
+                *([int(self.params.surface_gradient_matrix)] if surface else []),
             ],
             outputs=[self.positions, self.velocities],
             device=self.device,
