@@ -33,6 +33,7 @@ parser.add_argument("--width", type=float, default=0.024, help="h, the channel's
 parser.add_argument("--depth", type=float, default=0.24, help="water depth [m]")
 parser.add_argument("--bubble-width", type=float, default=0.7, help="of h")
 parser.add_argument("--bubble-length", type=float, default=2.0, help="of h")
+parser.add_argument("--bottom", type=float, default=1.0, help="height of the bubble's bottom above the bed, of h")
 parser.add_argument("--end-time", type=float, default=0.6, help="[s]")
 parser.add_argument("--fit-start", type=float, default=0.15, help="[s]")
 parser.add_argument("--time-step-max", type=float, default=4e-4, help="[s]")
@@ -55,6 +56,7 @@ run = taylor_run(
     depth=args.depth,
     bubble_width=args.bubble_width,
     bubble_length=args.bubble_length,
+    bottom=args.bottom,
     end_time=args.end_time,
     time_step_max=args.time_step_max,
     fit_start=args.fit_start,
