@@ -189,6 +189,7 @@ BAD_PARAMS = {
     "minimum_pressure_gradient": (1, "minimum_pressure_gradient = 1: allowed values are True, False"),
     "clamp_negative_pressure": (None, "clamp_negative_pressure = None: allowed values are True, False"),
     "interface_thermal_mirror": (1, "interface_thermal_mirror = 1: allowed values are True, False"),
+    "surface_gradient_matrix": (1, "surface_gradient_matrix = 1: allowed values are True, False"),
     "clamp_interior_negative_pressure": (
         1,
         "clamp_interior_negative_pressure = 1: allowed values are True, False",
