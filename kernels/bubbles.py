@@ -4,7 +4,7 @@ gas pressure (kernels.pressure.apply_surface_pressure)."""
 import warp as wp
 
 from .constants import DUMMY, FLUID, MPSConstants
-from .correction import correct_particle
+from .correction import correct_particle, move_by_gradient
 from .weight import gradient_pair, weight
 
 wp.set_module_options({"enable_backward": False})
@@ -63,10 +63,7 @@ def correct_surface_particle(
         moment = moment + wp.mat33(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
     if wp.determinant(moment) >= SURFACE_MATRIX_MIN_DETERMINANT:
         grad = wp.inverse(moment) * grad
-    dt = time_step[0]  # [0] dt, [1] 1/dt^2
-    du = grad * (-dt / c.density)
-    velocities[i] = vi + du
-    positions[i] = xi + du * dt
+    move_by_gradient(c, xi, vi, grad, time_step, i, positions, velocities)
 
 
 @wp.kernel

@@ -48,6 +48,21 @@ def correct_particle(
             if w > 0.0:
                 grad += gradient_pair(p_i, pressure[j], r_ij, w)
     grad = grad * (float(c.dim) / c.n0_gradient)
+    move_by_gradient(c, xi, vi, grad, time_step, i, positions, velocities)
+
+
+@wp.func
+def move_by_gradient(
+    c: MPSConstants,
+    xi: wp.vec3,
+    vi: wp.vec3,
+    grad: wp.vec3,
+    time_step: wp.array[float],
+    i: int,
+    positions: wp.array[wp.vec3],
+    velocities: wp.array[wp.vec3],
+):
+    """Eq. 6's update of particle i from its <grad P>: u = u* - dt/rho <grad P>, r = r* + dt u'."""
     dt = time_step[0]  # [0] dt, [1] 1/dt^2
     du = grad * (-dt / c.density)
     velocities[i] = vi + du

@@ -82,6 +82,11 @@ if w.any():
           f"{u / np.sqrt(9.81 * args.width):.3f}")  # fmt: skip
 else:
     print("no fit window (the bubble split or the run ended before fit_start)")
+late = t >= 0.2  # whatever the voids do: the nose's line fit from 0.2 s to the end (docs/boiling.md, session 11)
+if late.sum() >= 5:
+    u_late = np.polyfit(t[late], y[late], 1)[0]
+    print(f"line fit over 0.2 s - {t[-1]:.3f} s: U = {u_late:.4f} m/s, U / reference = {u_late / ref:.3f}; "
+          f"V_b / V_0 at the end {run['volume'][-1] / run['volume'][0]:.2f}")  # fmt: skip
 fig, ax = plt.subplots(figsize=(5, 4))
 ax.plot(t, y * 1e3, label="MPS: nose height")
 if w.any():

@@ -510,6 +510,45 @@ def nose_radius(cells: np.ndarray, cell: float, fit_fraction: float = 0.7) -> fl
     return float(np.sqrt(max(0.25 * (d * d + e * e) - f, 0.0)))
 
 
+def _follow_largest_bubble(solver, end_time: float, frames: int, stop, measure, done=None) -> dict:
+    """Step `solver` to end_time [s], recording after each step the largest bubble's measure(bubble), its volume, the
+    number of bubbles and the second largest's volume, and `frames` snapshots (time, positions, kinds) evenly over
+    [0, end_time]. Ends early when no bubble is left, when stop() is True, or when done(measure) is. Returns numpy
+    arrays times, volume, count, second, the list measures, snaps and steps (rise_run, taylor_run)."""
+    times, measures, volume, count, second, snaps = [], [], [], [], [], []
+    frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
+    steps = 0
+    while solver.time < end_time - 1e-12:
+        solver.step()
+        steps += 1
+        bubbles = solver.bubbles.bubbles
+        if not bubbles:
+            break
+        big = max(bubbles.values(), key=lambda b: b.volume)
+        times.append(solver.time)
+        measures.append(measure(big))
+        volume.append(big.volume)
+        count.append(len(bubbles))
+        second.append(sorted(b.volume for b in bubbles.values())[-2] if len(bubbles) > 1 else 0.0)
+        if frame_times and solver.time >= frame_times[0] - 1e-12:
+            frame_times.pop(0)
+            snap = solver.snapshot()
+            snaps.append((solver.time, snap["positions"], snap["kinds"]))
+        if stop is not None and stop():
+            break
+        if done is not None and done(measures[-1]):
+            break
+    return {
+        "times": np.array(times),
+        "measures": measures,
+        "volume": np.array(volume),
+        "count": np.array(count),
+        "second": np.array(second),
+        "snaps": snaps,
+        "steps": steps,
+    }
+
+
 def rise_tank(spacing: float, *, width: float, depth: float, time_step_max: float, changes: dict | None = None):
     """(scene, params) of rise_run's still tank, before settling: water at 100 C (rho 958 kg/m^3, nu 2.94e-7 m^2/s)
     depth [m] deep in a tank width [m] wide and 50 mm taller, l0 = spacing, steps capped at time_step_max [s];
@@ -566,30 +605,14 @@ def rise_run(
     scene = with_bubbles(scene, p, [((0.5 * width, height), radius)], surface_level=depth)
     solver = MPSSolver(scene, p, device=device)
     cell = p.bubble_cell_ratio * spacing
-    times, centroid, nose, volume, count, second, snaps = [], [], [], [], [], [], []
-    frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
-    steps = 0
-    while solver.time < end_time - 1e-12:
-        solver.step()
-        steps += 1
-        bubbles = solver.bubbles.bubbles
-        if not bubbles:
-            break
-        big = max(bubbles.values(), key=lambda b: b.volume)
-        times.append(solver.time)
-        centroid.append(big.centroid[:2].copy())
-        nose.append(nose_radius(big.cells, cell))
-        volume.append(big.volume)
-        count.append(len(bubbles))
-        second.append(sorted(b.volume for b in bubbles.values())[-2] if len(bubbles) > 1 else 0.0)
-        if frame_times and solver.time >= frame_times[0] - 1e-12:
-            frame_times.pop(0)
-            snap = solver.snapshot()
-            snaps.append((solver.time, snap["positions"], snap["kinds"]))
-        if stop is not None and stop():
-            break
-    times, centroid = np.array(times), np.array(centroid)
-    nose, volume, count, second = np.array(nose), np.array(volume), np.array(count), np.array(second)
+    track = _follow_largest_bubble(
+        solver, end_time, frames, stop, lambda big: (big.centroid[:2].copy(), nose_radius(big.cells, cell))
+    )
+    times, volume, count, second, snaps, steps = (
+        track[k] for k in ("times", "volume", "count", "second", "snaps", "steps")
+    )
+    centroid = np.array([m[0] for m in track["measures"]]).reshape(-1, 2)
+    nose = np.array([m[1] for m in track["measures"]])
     velocity = np.gradient(centroid[:, 1], times) if len(times) > 2 else np.zeros(len(times))
     # the rise before the nose nears the surface (3 R) or the bubble splits: into voids of which the second is more
     # than `major_split` of the largest (a shed satellite of a few particles' size does not end the main bubble's rise)
@@ -681,31 +704,18 @@ def taylor_run(
     scene.bubbles = [dataclasses.replace(b, breathing_excess=-p.density * g * nose_above_centre) for b in scene.bubbles]
     solver = MPSSolver(scene, p, device=device)
     cell = p.bubble_cell_ratio * spacing
-    times, nose, volume, count, second, snaps = [], [], [], [], [], []
-    frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
-    steps = 0
-    while solver.time < end_time - 1e-12:
-        solver.step()
-        steps += 1
-        bubbles = solver.bubbles.bubbles
-        if not bubbles:
-            break
-        big = max(bubbles.values(), key=lambda b: b.volume)
-        times.append(solver.time)
-        nose.append(nose_height(big.cells, cell))
-        volume.append(big.volume)
-        count.append(len(bubbles))
-        second.append(sorted(b.volume for b in bubbles.values())[-2] if len(bubbles) > 1 else 0.0)
-        if frame_times and solver.time >= frame_times[0] - 1e-12:
-            frame_times.pop(0)
-            snap = solver.snapshot()
-            snaps.append((solver.time, snap["positions"], snap["kinds"]))
-        if stop is not None and stop():
-            break
-        if nose[-1] > depth - surface_gap * width:
-            break
-    times, nose = np.array(times), np.array(nose)
-    volume, count, second = np.array(volume), np.array(count), np.array(second)
+    track = _follow_largest_bubble(
+        solver,
+        end_time,
+        frames,
+        stop,
+        lambda big: nose_height(big.cells, cell),
+        lambda y: y > depth - surface_gap * width,
+    )
+    times, volume, count, second, snaps, steps = (
+        track[k] for k in ("times", "volume", "count", "second", "snaps", "steps")
+    )
+    nose = np.array(track["measures"])
     ok = second <= 0.1 * volume
     end = int(np.argmin(ok)) if not ok.all() else len(ok)
     window = np.zeros(len(times), bool)
