@@ -200,8 +200,9 @@ class MPSParams:
     Eq. 6's sum sees about half of the normal gradient there, which leaves a bubble's roof held by half of rho g.
     Measured (docs/boiling.md, session 11): the static drop at water's viscosity with the filter +1.46 % (+1.67 %
     without), but neither the free rise, the 2D Taylor bubble nor the sessile drop at water's viscosity is rescued;
-    in the nucleate boiling scene the bubble grows faster with it (R_eq +27 % at 40 ms, 3 runs each way). Scenes
-    without bubbles or surface tension keep eq. 6 (the option has no effect there)."""
+    in the nucleate boiling scene the bubble grows faster with it (R_eq +27 % at 40 ms on the means of 3 runs each
+    way; a 4th run falls inside the range without). Scenes without bubbles or surface tension keep eq. 6 (the
+    option has no effect there)."""
     velocity_filter_order: int = 1
     """1: the filter above, u += EPS L u; 2: u -= EPS L (L u), L the same pair operator (a hyperviscosity). Session 9:
     on a still lattice tank (tools/projection_gain.py) order 2 at EPS 0.3 damps the column-alternating mode as order 1
