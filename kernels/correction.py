@@ -8,6 +8,12 @@ from .weight import gradient_pair, weight
 wp.set_module_options({"enable_backward": False})
 
 
+SURFACE_MATRIX_MIN_DETERMINANT = wp.constant(0.1)
+"""Smallest det of the normalised moment matrix (1 on a full lattice, ~0.5 on a flat surface row, ~0.25 at a
+corner) for which correct_particle's corrective matrix is applied; below it (a stray with a few neighbours in a line)
+the inverse would amplify noise, and eq. 6 is kept."""
+
+
 @wp.func
 def correct_particle(
     c: MPSConstants,
@@ -20,11 +26,19 @@ def correct_particle(
     time_step: wp.array[float],
     i: int,
     take_minimum: bool,
+    matrix: bool,
     positions: wp.array[wp.vec3],
     velocities: wp.array[wp.vec3],
 ):
     """Eq. 6 for particle i: u = u* - dt/rho <grad P>, r = r* + dt u' (fluid; others keep r*, u*), with P_i
-    replaced by the smallest P among i and its neighbours when take_minimum."""
+    replaced by the smallest P among i and its neighbours when take_minimum.
+
+    With matrix, the sum goes through the corrective matrix M_i = d / n0 sum_j w r_ij r_ij^T / |r_ij|^2 (Randles &
+    Libersky 1996; in MPS, Khayyer & Gotoh 2011): <grad P>_i = M_i^-1 (eq. 6's sum), exact for a linear P on any
+    neighbourhood (issue 9, MPSParams.surface_gradient_matrix, at free-surface rows). Why: a surface particle's
+    neighbours lie on the liquid side only, so eq. 6 (M_i = I on the full lattice) sees half of the normal gradient
+    there; under a liquid roof over gas that holds the roof row by half of rho g. Where det M_i <
+    SURFACE_MATRIX_MIN_DETERMINANT (a stray, a thin filament) eq. 6 is kept."""
     xi = positions_star[i]
     vi = velocities_star[i]
     if kinds[i] != FLUID:
@@ -40,6 +54,7 @@ def correct_particle(
             if kinds[j] != DUMMY and wp.length(positions_star[j] - xi) < re:
                 p_i = wp.min(p_i, pressure[j])
     grad = wp.vec3(0.0)
+    moment = wp.mat33(0.0)
     for k in range(count):
         j = neighbors[k, i]
         if kinds[j] != DUMMY:
@@ -47,22 +62,17 @@ def correct_particle(
             w = weight(wp.length(r_ij), re)
             if w > 0.0:
                 grad += gradient_pair(p_i, pressure[j], r_ij, w)
-    grad = grad * (float(c.dim) / c.n0_gradient)
-    move_by_gradient(c, xi, vi, grad, time_step, i, positions, velocities)
-
-
-@wp.func
-def move_by_gradient(
-    c: MPSConstants,
-    xi: wp.vec3,
-    vi: wp.vec3,
-    grad: wp.vec3,
-    time_step: wp.array[float],
-    i: int,
-    positions: wp.array[wp.vec3],
-    velocities: wp.array[wp.vec3],
-):
-    """Eq. 6's update of particle i from its <grad P>: u = u* - dt/rho <grad P>, r = r* + dt u'."""
+                r2 = wp.dot(r_ij, r_ij)
+                if matrix and r2 > 0.0:
+                    moment += wp.outer(r_ij, r_ij) * (w / r2)
+    scale = float(c.dim) / c.n0_gradient
+    grad = grad * scale
+    if matrix:
+        moment = moment * scale
+        if c.dim == 2:
+            moment = moment + wp.mat33(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+        if wp.determinant(moment) >= SURFACE_MATRIX_MIN_DETERMINANT:
+            grad = wp.inverse(moment) * grad
     dt = time_step[0]  # [0] dt, [1] 1/dt^2
     du = grad * (-dt / c.density)
     velocities[i] = vi + du
@@ -100,6 +110,7 @@ def apply_pressure_gradient(
         time_step,
         i,
         c.minimum_pressure_gradient != 0,
+        False,
         positions,
         velocities,
     )

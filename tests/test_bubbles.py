@@ -318,7 +318,7 @@ def test_nose_radius_of_a_lattice_cap(radius_cells, tolerance):
 
 def test_surface_gradient_matrix_is_exact_for_a_linear_pressure_under_a_roof(device, lattice, neighbor_list):
     # A liquid lattice whose bottom row is the roof over gas (free surface, no neighbours below), P linear. Reference:
-    # the corrective matrix (kernels.bubbles.correct_surface_particle) makes the gradient exact for any linear P on
+    # the corrective matrix (kernels.correction.correct_particle) makes the gradient exact for any linear P on
     # any neighbourhood with det M >= 0.1, so on the roof row and its corners it must return a to float32 rounding:
     # each of <= 30 terms rounds by ~8 u of |dP| w / r <= |a| r_e, times |M^-1| <= 4 at a corner. Eq. 6 with P_i (the
     # same kernel without the matrix) sees only the upper half of the neighbourhood: its normal component must read

@@ -196,7 +196,7 @@ class MPSParams:
     surface_gradient_matrix: bool = False
     """Issue 9, session 11: with bubbles or surface tension, eq. 6 at free-surface particles (with their own P_i)
     through the corrective matrix M_i = d / n0 sum_j w r_ij r_ij^T / |r_ij|^2 (Randles & Libersky 1996; Khayyer &
-    Gotoh 2011), exact for a linear P on the one-sided neighbourhood (kernels.bubbles.correct_surface_particle).
+    Gotoh 2011), exact for a linear P on the one-sided neighbourhood (kernels.correction.correct_particle).
     Eq. 6's sum sees about half of the normal gradient there, which leaves a bubble's roof held by half of rho g.
     Measured (docs/boiling.md, session 11): the static drop at water's viscosity with the filter +1.46 % (+1.67 %
     without), but neither the free rise, the 2D Taylor bubble nor the sessile drop at water's viscosity is rescued;
