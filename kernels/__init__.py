@@ -98,6 +98,13 @@ from .thermal import (
     conduct_heat_least_squares,
     update_mirror_temperature,
 )
+from .thermal_band import (  # issue 9: the thermal band
+    BandConstants,
+    advance_band,
+    band_to_particles,
+    prepare_band,
+    sample_particles,
+)
 from .wall_motion import WavemakerConstants, apply_wall_motion
 from .weight import divergence_pair, gradient_pair, weight
 
@@ -172,6 +179,11 @@ __all__ = [
     "start_iteration",
     "update_direction",
     "update_mirror_temperature",
+    "BandConstants",  # issue 9: the thermal band
+    "advance_band",
+    "band_to_particles",
+    "prepare_band",
+    "sample_particles",
     "update_running",
     "update_solution",
     "weight",

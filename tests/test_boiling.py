@@ -139,8 +139,8 @@ def test_contact_angle_only_at_the_heated_wall():
             assert foot.all()
 
 
-@pytest.mark.parametrize("interface_mirror", [False, True])
-def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat(interface_mirror):
+@pytest.mark.parametrize("interface_mirror, band", [(False, 1.0), (True, 1.0), (False, 4.0)])
+def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat(interface_mirror, band):
     # Eq. 3's pair terms are antisymmetric: the heat the bottom wall conducts into the liquid (its pair terms, summed
     # on the host each step, WallHeatMeter) is the rise of the liquid's sensible heat plus the latent heat taken at the
     # bubble's interface (side walls adiabatic, the open surface has no neighbours beyond). Tolerance: float32
@@ -149,9 +149,12 @@ def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat(interface_mirro
     # plus the latent accumulators (float32 E_i <= rho h_fg l0^2 = 21.6 J/m, ulp 1.9e-6 J/m, one rounding per interface
     # particle per step), plus 1e-5 relative (the wall terms summed in float32 on the device, float64 here).
     # interface_thermal_mirror (session 10) moves heat from the liquid near the bubble to its interface rows,
-    # Kahan-compensated like eq. 3, so the same bound holds.
+    # Kahan-compensated like eq. 3, so the same bound holds. With the thermal band (warp_mps.thermal_band) the wall's
+    # heat reaches the particles partly through the band: run_boiling adds the change the band makes to the particles'
+    # T (exact in float32: the difference of two close floats) and the particles it sets restart their Kahan sums, so
+    # the same bound holds.
     p = _params(interface_thermal_mirror=interface_mirror)
-    scene = build_scene("nucleate_boiling", p)
+    scene = build_scene("nucleate_boiling", p, band_refinement=band)
     s = MPSSolver(scene, p, device="cpu")
     h = run_boiling(s, end_time=4.0e-4)
     n_fluid = scene.fluid_count
@@ -173,8 +176,8 @@ def test_heat_from_the_wall_is_the_latent_plus_the_sensible_heat(interface_mirro
     assert 2.5e-4 < h.radius[0] < 3.5e-4 and all(np.isfinite(h.radius))
 
 
-@pytest.mark.parametrize("wall", ["mirror", "fixed"])
-def test_heated_wall_conducts_the_boundary_layers_heat_away_from_the_bubble(wall):
+@pytest.mark.parametrize("wall, band", [("mirror", 1.0), ("fixed", 1.0), ("mirror", 4.0)])
+def test_heated_wall_conducts_the_boundary_layers_heat_away_from_the_bubble(wall, band):
     # Reference: the scene's liquid starts as the half space of the waiting period (T_b + dT erfc(y / 2 sqrt(alpha
     # t_w)), wall surface y = 0), so away from the bubble the wall keeps conducting k dT / sqrt(pi alpha t) per unit
     # area: waiting_heat(t_w + t) - waiting_heat(t_w) over the run (Carslaw & Jaeger 1959, 2.4). Measured on the wall
@@ -184,10 +187,11 @@ def test_heated_wall_conducts_the_boundary_layers_heat_away_from_the_bubble(wall
     # error for the first rows (exact only for the wall particle at the fluid particle's own depth) plus the side
     # walls' adiabatic cut within r_e of the bins. The wall particles at their own T_w put the Dirichlet condition
     # ~0.8 l0 below the surface (docs/mafl.md) and start at half the flux: < 0.6 of it (not the scene's choice).
+    # With the thermal band (h_0 = l0 / 4) the wall's heat comes through the band's points, within the same 5 %.
     from warp_mps.boiling_analysis import far_wall_heat_ratio
 
     p = _params(thermal_wall=wall)
-    scene = build_scene("nucleate_boiling", p)
+    scene = build_scene("nucleate_boiling", p, band_refinement=band)
     h = run_boiling(MPSSolver(scene, p, device="cpu"), end_time=2.0e-3)
     ratio = far_wall_heat_ratio(h.wall_profile[-1], h.times[-1], p, scene.info, 14.0, distance=2.0e-3)[0]
     if wall == "mirror":

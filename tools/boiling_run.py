@@ -34,6 +34,10 @@ parser.add_argument("--land-on-frames", action="store_true", help="steps shorten
 parser.add_argument("--unbalanced-start", action="store_true", help="balanced_start = False (the first slice's start)")
 parser.add_argument("--contact-angle", type=float, default=45.0, help="[deg], in the liquid (the paper's: 45)")
 parser.add_argument("--vent-fragments", action="store_true", help="bubble_keep_fragment_vapour = False (B's rule)")
+parser.add_argument(
+    "--band", type=float, default=1.0, help="thermal band refinement l0 / h_0 (warp_mps.thermal_band; 1: no band)"
+)
+parser.add_argument("--band-height", type=float, default=None, help="top of the band's core [m] (default: the scene's)")
 parser.add_argument("--out", type=str, required=True, help="pickle of histories and frames")
 parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
 parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the run stops (0: none)")
@@ -50,12 +54,19 @@ scene = build_scene(
     wall_temperature=273.15 + args.wall,
     balanced_start=not args.unbalanced_start,
     contact_angle=args.contact_angle,
+    band_refinement=args.band,
+    band_height=args.band_height,
 )
 solver = MPSSolver(scene, p, device=args.device)
 print(
     f"T_w = {args.wall} C, t_w = {scene.info['waiting_time']:.4f} s, layer 2 sqrt(alpha t_w) = "
     f"{1e3 * scene.info['boundary_layer']:.3f} mm, {scene.particle_count} particles, nu = {p.kinematic_viscosity:.3g}, "
     f"tau = {p.interface_release_time:.4g} s"
+    + (
+        f", band: {solver.thermal_band.layout.count} points, h_0 = {1e6 * scene.thermal_band.wall_spacing:.1f} um"
+        if solver.thermal_band
+        else ""
+    )
 )
 start = time.perf_counter()
 failure = None

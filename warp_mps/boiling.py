@@ -119,6 +119,14 @@ class NucleateBoilingOptions:
     (BubbleSpec.breathing_excess: the Laplace jump of the cut circle, so the liquid at its surface starts at the
     hydrostatic pressure); False: p_b = p_h at the first step and the void shrinks by sigma / (R_0 K) (20 % at
     R_0 = 0.3 mm, K = 1000 Pa) before it grows (issue 9 first slice; docs/boiling.md, "A robust start")."""
+    band_refinement: float = 1.0
+    """l0 / h_0 of the thermal band (warp_mps.thermal_band: computing points concentrated in the heated wall's
+    boundary layer, h_0 at the wall growing by band_growth per row to l0, coupled to the particles); 1: no band, the
+    particles' eq. 3 only."""
+    band_height: float | None = None
+    """Top of the band's core above the wall [m]; None: 2 boundary layers 2 sqrt(alpha t_w), at least 8 l0."""
+    band_growth: float = 1.1
+    """Row spacing ratio of the band (docs/mafl.md, section 5: 1.1)."""
     removal_margin: float = 2.0
     """Fluid higher than the side walls' top minus removal_margin l0 is removed (EscapeRemoval: a droplet flung from
     the open surface over the walls would otherwise leave the domain and end the run); 0: no removal."""
@@ -144,6 +152,10 @@ class NucleateBoilingOptions:
                 f"bubble_radius = {self.bubble_radius!r}: must be >= 2.5 particle spacings ({2.5 * l0:g} m), a void"
             )
         _check_range("removal_margin", self.removal_margin, 0.0, 0.5 * self.freeboard / l0)
+        _check_range("band_refinement", self.band_refinement, 1.0, 16.0)
+        _check_range("band_growth", self.band_growth, 1.0, 1.5, open_lo=True)
+        if self.band_height is not None:
+            _check_range("band_height", self.band_height, 2 * l0, self.water_depth - 4 * l0)
         if self.bulk_temperature > self.wall_temperature:
             raise ParameterError(
                 f"bulk_temperature = {self.bulk_temperature!r}: must be <= wall_temperature = {self.wall_temperature!r}"
@@ -317,6 +329,8 @@ def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
                 "(balanced_start)"
             )
         scene.bubbles = [dataclasses.replace(b, breathing_excess=jump) for b in scene.bubbles]
+    if o.band_refinement > 1.0:
+        scene.thermal_band = _thermal_band(params, o, centre, waiting)
     scene.name = "nucleate_boiling"
     scene.options = o
     removal = (
@@ -330,6 +344,32 @@ def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
         "removal_height": removal if o.removal_margin > 0.0 else None,
     }
     return scene
+
+
+def _thermal_band(params: MPSParams, options: NucleateBoilingOptions, centre, waiting: float):
+    """The band over the heated wall (warp_mps.thermal_band) with the scene's initial field at its own points: the
+    conduction profile, T_sat in the placed bubble and its first ring (initial_temperature)."""
+    from .thermal import thermal_diffusivity
+    from .thermal_band import band_layout, with_band_temperature
+
+    o = options
+    l0 = params.particle_spacing
+    layer = 2.0 * math.sqrt(thermal_diffusivity(params) * waiting) if waiting > 0 else 0.0
+    height = o.band_height if o.band_height is not None else max(2.0 * layer, 8.0 * l0)
+    height = min(height, o.water_depth - 4 * l0)
+    layout = band_layout(
+        params,
+        x_range=(0.0, o.tank_width),
+        wall_y=0.0,
+        wall_temperature=o.wall_temperature,
+        refinement=o.band_refinement,
+        height=height,
+        growth=o.band_growth,
+    )
+    x = layout.positions[:, :2]
+    distance = np.hypot(x[:, 0] - centre[0], x[:, 1] - centre[1]) - o.bubble_radius
+    t = initial_temperature(x[:, 1], distance, params, o, waiting=waiting)
+    return with_band_temperature(layout, t)
 
 
 class EscapeRemoval:

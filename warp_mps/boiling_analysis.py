@@ -11,7 +11,8 @@ correlation, and the heat transfer split into latent heat, conduction and convec
   latent = h_fg x net evaporated mass (warp_mps.phase_change's accumulators: condensation counts negative);
   conduction = the heated wall's heat flow into the liquid, the wall pair terms of eq. 3 (eq. 8: rho C_p V alpha
   2d/(lambda n0) (T_w - T_i) w_ij dt over fluid i and fixed-temperature wall or dummy j; twice that with
-  thermal_wall "mirror", the scene's), summed every step;
+  thermal_wall "mirror", the scene's), summed every step; with the thermal band (warp_mps.thermal_band), plus the
+  change the band made to the particles' temperatures (the heat that reached them through the band's points);
   convection = enthalpy rho C_p V (T_i - T_b) carried up through the plane y = Y (the top of the wall region, the
   waiting period's layer 2 sqrt(alpha t_w)) by the particles that cross it (down: negative).
   By eq. 8's antisymmetric pairs, conduction = latent + the rise of the liquid's sensible heat (closed to float32
@@ -234,6 +235,11 @@ def run_boiling(
             np.add.at(profile, np.clip((xq / l0).astype(np.int64), 0, bins - 1), flow * dt)
             kinds = solver.kinds.numpy()
             xy = solver.positions.numpy()
+            if solver.thermal_band is not None:  # the wall's heat that reached the particles through the band
+                q = solver.thermal_band.coupling_heat()
+                conduction += float(q.sum())
+                conduction_rz += float(axisymmetric_heat(xy[:, 0], q, axis))
+                np.add.at(profile, np.clip((xy[:, 0] / l0).astype(np.int64), 0, bins - 1), q)
             y = xy[:, 1]
             t = solver.thermal.temperature.numpy().astype(np.float64)
             fluid = kinds == 0

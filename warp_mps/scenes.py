@@ -68,6 +68,9 @@ class Scene:
     contact_walls: np.ndarray | None = None
     """(N,) bool: the wall and dummy particles at which params.contact_angle is imposed (surface tension on); None:
     every wall (e.g. nucleate_boiling: the heated bottom only)."""
+    thermal_band: Any = None
+    """Computing points concentrated in the heated wall's boundary layer (warp_mps.thermal_band.ThermalBandLayout;
+    needs 'temperature'); None: the particles' eq. 3 only."""
 
     @property
     def particle_count(self) -> int:

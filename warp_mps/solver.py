@@ -179,6 +179,11 @@ class MPSSolver:
                 conditions=scene.thermal_conditions,
                 device=d,
             )
+        self.thermal_band = None  # issue 9: points concentrated in the wall's boundary layer (MPS-MAFL)
+        if scene.thermal_band is not None:
+            from .thermal_band import ThermalBand
+
+            self.thermal_band = ThermalBand(self, scene.thermal_band)
         self._wall_depth = None
         if params.no_slip_wall == "linear":
             depth = np.zeros(n, np.float32)
@@ -360,6 +365,8 @@ class MPSSolver:
             dt = min(dt, viscous_time_step_limit(p, self.lattice))
         if self.thermal is not None:
             dt = min(dt, self.thermal.time_step_limit)
+        if self.thermal_band is not None:
+            dt = min(dt, self.thermal_band.time_step_limit)
         if self.surface_tension is not None:
             dt = min(dt, capillary_time_step_limit(p))  # issue 9: capillary waves (Brackbill 1992)
         return dt
@@ -394,6 +401,8 @@ class MPSSolver:
         self._run_stages("before the solve", self._stages_before_solve)
         if self.thermal is not None:
             self._conduct_heat(dt)  # eq. 3 at r^n (positions are r^n until the correction): T^{n+1}, issue 7
+            if self.thermal_band is not None:
+                self.thermal_band.apply(self, dt)  # the boundary layer on the band's finer points (issue 9)
         iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
         self._run_stages("after the solve", self._stages_after_solve)
         if self.mafl is not None:

@@ -197,6 +197,12 @@ class ThermalField:
         self.temperature, self._next = self._next, self.temperature
         self._compensation, self._compensation_next = self._compensation_next, self._compensation
 
+    @property
+    def compensation(self) -> wp.array:
+        """(N,) the Kahan low-order remainder each T carries into the next step (kernels.thermal); a stage that
+        overwrites a temperature clears its remainder (kernels.thermal_band.band_to_particles)."""
+        return self._compensation
+
     def numpy(self) -> np.ndarray:
         """Host copy of the temperatures [K]."""
         return self.temperature.numpy().copy()
