@@ -144,7 +144,7 @@ def test_band_step_is_exact_for_a_quadratic_field_in_a_uniform_flow(device):
     np.testing.assert_array_equal(got[~core], t0.astype(np.float32)[~core])
 
 
-def test_band_resolves_a_boundary_layer_thinner_than_two_particle_spacings():
+def test_band_resolves_a_boundary_layer_thinner_than_two_particle_spacings(device):
     # Reference: a still pool on a wall raised by 14 K at t = 0, the half space (Carslaw & Jaeger 1959, 2.4), at
     # t = 0.05 s, when the layer 2 sqrt(alpha t) = 0.18 mm is 1.8 l0 thick. Measured against the exact T at the
     # particles' own positions (the heat they would hold: sampled_ratio), so the particle sum's own quadrature error
@@ -153,15 +153,15 @@ def test_band_resolves_a_boundary_layer_thinner_than_two_particle_spacings():
     # (warp_mps.thermal_band.band_pool_conduction, docs/boiling.md). Tolerances: 3 % on the heat and 2 % of dT on
     # T, about twice the band's errors (h_0 / 2 and h_0 / 8: 1.004 / 1.009, 0.87 / 0.36 %: it converges in T, the
     # heat's 1 % is the overlap's and the explicit start's), and the particles' must stay 10x worse.
-    alone = band_pool_conduction(1.0)
-    band = band_pool_conduction(4.0)
+    alone = band_pool_conduction(1.0, device=device)
+    band = band_pool_conduction(4.0, device=device)
     assert alone.sampled_ratio < 0.85 and alone.max_error > 0.15, alone
     assert abs(band.sampled_ratio - 1.0) < 0.03, band
     assert band.max_error < 0.02 and band.band_max_error < 0.02, band
     assert band.max_error < 0.1 * alone.max_error
 
 
-def test_band_follows_the_particles_at_an_interface_and_keeps_them_near_it():
+def test_band_follows_the_particles_at_an_interface_and_keeps_them_near_it(device):
     # At a bubble the band's points within the sampling radius of a free-surface particle, and those in the void,
     # take the particles' temperature (kernels.thermal_band.prepare_band), and the particles whose fit reaches them
     # keep their own eq. 3 value: the phase-change rule at the interface sees its own conduction. In the scene's
@@ -169,7 +169,7 @@ def test_band_follows_the_particles_at_an_interface_and_keeps_them_near_it():
     # overwritten.
     p = scene_params()
     scene = build_scene("nucleate_boiling", p, band_refinement=4.0)
-    s = MPSSolver(scene, p, device="cpu")
+    s = MPSSolver(scene, p, device=device)
     s.step()
     band: ThermalBand = s.thermal_band
     b = band.numpy()
