@@ -23,12 +23,15 @@ at its own spacing, warp_mps.thermal_band). Per step (warp_mps.thermal_band.Ther
    supports). The convection term is MAFL's (section 3) with the local grid along u and a second-order scheme in
    time: T_i(t + dt) = T(x_i - u dt, t) + dt alpha lap T, the upwind foot of the flow-directional line read from the
    fit, T_i - dt u . g + dt^2 / 2 u^T H u (Lax-Wendroff: the dt^2 term is the Taylor term of the convection, not
-   an added diffusion; a first-order upwind would add u h / 2, 7-30x alpha at 0.1 m/s).
-4. `band_to_particles`: fluid particles in the band's core and away from any interface (only active band points
-   within their fit, and no free-surface flag of their own) take T from the band (its quadratic fit at the particle):
-   the overlapping (Schwarz) coupling of two point sets (Shibata et al. 2012 couple two particle resolutions the same
-   way). The change each makes is returned (the coupling heat: warp_mps.boiling_analysis counts it with the wall's
-   conduction).
+   an added diffusion; a first-order upwind would add u h / 2, 7-30x alpha at 0.1 m/s). Where that would make a new
+   extremum among the point's fit neighbours the step is the first-order upwind one (the foot one spacing upstream),
+   kept within their range: a limiter, as MAFL's ULTIMATE on its local grid. Without it a grid-scale wiggle grew 2 %
+   a step at a side wall in the scene's flow (to -3000 C by 12 ms in one GPU run).
+4. `band_to_particles`: fluid particles in the band's core and away from any interface (only active core points
+   within their fit, no halo point, and no free-surface flag of their own) take T from the band (its quadratic fit at
+   the particle): the overlapping (Schwarz) coupling of two point sets (Shibata et al. 2012 couple two particle
+   resolutions the same way). The change each makes is returned (the coupling heat: warp_mps.boiling_analysis counts
+   it with the wall's conduction).
 """
 
 import warp as wp
@@ -130,6 +133,8 @@ def sample_particles(
     if ok == 0:
         return
     t = float(0.0)
+    lo = float(1.0e30)
+    hi = float(-1.0e30)
     query = wp.hash_grid_query(grid, x, c.sample_radius)
     while wp.hash_grid_query_next(query, j):
         kind = kinds[j]
@@ -137,7 +142,9 @@ def sample_particles(
             w = fit_weight(wp.length(positions[j] - x), c.sample_radius)
             if w > 0.0:
                 t += wp.dot(fit_basis((positions[j] - x) * inv, c.dim), z) * w * temperature[j]
-    band_sampled[i] = t
+                lo = wp.min(lo, temperature[j])
+                hi = wp.max(hi, temperature[j])
+    band_sampled[i] = wp.clamp(t, lo, hi)  # a fit reaching past one-sided data extrapolates: kept within it
 
 
 @wp.kernel
@@ -204,14 +211,41 @@ def advance_band(
     z, ok = solve_spd(m, rhs, 6)
     if ok == 0:
         return  # a singular fit (not expected inside the band's lattice): the point keeps its value this step
+    # the first-order upwind alternative: the foot at one spacing h upstream, T_i - |u| dt (T_i - T(x_i - h u/|u|))
+    # / h, whose Hessian term is |u| dt h / 2 along u instead of Lax-Wendroff's u^2 dt^2 / 2
+    speed = wp.length(u)
+    up = float(0.0)
+    if speed > 0.0:
+        up = a / speed  # (|u| dt h / 2) / (u^2 dt^2 / 2) in fit units, times a^2 below
+    rhs_up = rhs
+    rhs_up[3] = diffuse + a * up * u[0] * u[0]
+    rhs_up[4] = a * up * u[0] * u[1]
+    rhs_up[5] = diffuse + a * up * u[1] * u[1]
+    z_up, ok_up = solve_spd(m, rhs_up, 6)
     increment = float(0.0)
+    increment_up = float(0.0)
+    lo = ti
+    hi = ti
     for k in range(count):
         j = neighbors[k, i]
         d = (band_positions[j] - xi) * inv
         w = fit_weight(wp.length(d), radius)
         if w > 0.0:
-            increment += wp.dot(fit_basis(d, c.dim), z) * w * (temperature[j] - ti)
-    temperature_out[i] = ti + increment
+            p = fit_basis(d, c.dim)
+            dtj = temperature[j] - ti
+            increment += wp.dot(p, z) * w * dtj
+            increment_up += wp.dot(p, z_up) * w * dtj
+            lo = wp.min(lo, temperature[j])
+            hi = wp.max(hi, temperature[j])
+    t_new = ti + increment
+    if t_new < lo or t_new > hi:
+        # a new extremum: the grid-scale wiggle Lax-Wendroff leaves undamped on these fits (it grew 2 % a step at a
+        # side wall in the scene's flow); there the upwind step, kept within the neighbours' range (a limiter in the
+        # spirit of MAFL's ULTIMATE, kernels.mafl)
+        t_new = wp.clamp(ti + increment_up, lo, hi)
+        if ok_up == 0:
+            t_new = wp.clamp(t_new, lo, hi)
+    temperature_out[i] = t_new
 
 
 @wp.func
@@ -260,8 +294,11 @@ def band_to_particles(
             d = (band_positions[j] - xi) * inv
             w = fit_weight(wp.length(d), c.fit_ratio)
             if w > 0.0:
-                if band_active[j] == 0:
-                    return  # an interface near: the particles' own conduction and phase-change rule
+                if band_active[j] == 0 or role[j] == BAND_HALO:
+                    # an interface near: the particles' own conduction and phase-change rule; the halo near: its
+                    # values are the particles' own, and taking them back each step let a one-sided fit's error
+                    # accumulate (4 K in 15 ms next to a side wall)
+                    return
                 p = fit_basis(d, c.dim)
                 m += wp.outer(p, p) * w
     e0 = vec10()
@@ -270,6 +307,8 @@ def band_to_particles(
     if ok == 0:
         return
     t = float(0.0)
+    lo = float(1.0e30)
+    hi = float(-1.0e30)
     query = wp.hash_grid_query(band_grid, xi, radius)
     while wp.hash_grid_query_next(query, j):
         if role[j] != BAND_GHOST:
@@ -277,6 +316,9 @@ def band_to_particles(
             w = fit_weight(wp.length(d), c.fit_ratio)
             if w > 0.0:
                 t += wp.dot(fit_basis(d, c.dim), z) * w * band_temperature[j]
+                lo = wp.min(lo, band_temperature[j])
+                hi = wp.max(hi, band_temperature[j])
+    t = wp.clamp(t, lo, hi)
     coupled[i] = t - temperature[i]
     temperature[i] = t
     compensation[i] = 0.0  # eq. 3's Kahan remainder belonged to the value replaced (kernels.thermal)

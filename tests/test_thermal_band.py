@@ -42,6 +42,10 @@ def _layout(refinement=4.0, height=8.0e-4, width=2.0e-3, growth=1.1):
 def test_band_rows_refine_towards_the_wall_and_mirror_across_it():
     b = _layout(refinement=4.0, growth=1.1, height=1.2e-3)
     core = b.role == 0
+    points = b.role != 2
+    # the ends within 2.1 l0 of a side wall follow the particles (halo), as the top rows do
+    x = b.positions[:, 0]
+    assert np.all(b.role[points & ((x < 2.1 * L0) | (x > 2.0e-3 - 2.1 * L0))] == 1)
     rows = np.unique(np.round(b.positions[core, 1], 12))
     spacing = np.array([b.spacing[core][np.isclose(b.positions[core, 1], y)][0] for y in rows])
     assert spacing[0] == pytest.approx(L0 / 4) and rows[0] == pytest.approx(L0 / 8)
@@ -52,7 +56,7 @@ def test_band_rows_refine_towards_the_wall_and_mirror_across_it():
     assert rows[-1] < 1.2e-3 <= rows[-1] + spacing[-1] + 1e-12
     # each row's points tile the width at (about) its spacing
     for y, h in zip(rows, spacing, strict=True):
-        n = np.isclose(b.positions[core, 1], y).sum()
+        n = np.isclose(b.positions[points, 1], y).sum()
         assert n == round(2.0e-3 / h)
     # ghosts: odd ones at -y of their source (the heated wall), even ones mirrored across a side wall
     g, s = b.ghosts, b.sources

@@ -401,13 +401,15 @@ class MPSSolver:
         self._run_stages("before the solve", self._stages_before_solve)
         if self.thermal is not None:
             self._conduct_heat(dt)  # eq. 3 at r^n (positions are r^n until the correction): T^{n+1}, issue 7
-            if self.thermal_band is not None:
-                self.thermal_band.apply(self, dt)  # the boundary layer on the band's finer points (issue 9)
         iterations, residual, converged = self._solve_pressure()  # Jacobi PCG on the device
         self._run_stages("after the solve", self._stages_after_solve)
         if self.mafl is not None:
             self._relocate_and_convect()  # MPS-MAFL: relocation, MAFL convection of u (and T) (paper section 3)
             self._reduce_health()  # on the relocated state
+        if self.thermal_band is not None:
+            # the boundary layer on the band's finer points (issue 9), with the corrected u^{n+1} at r^{n+1}: u*
+            # (before eq. 6) carries g dt and the viscous predictor that the pressure takes out again
+            self.thermal_band.apply(self, dt)
         if self.phase_change is not None:
             self.phase_change.apply(self)  # interface at T_sat, latent heat, evaporation (issue 9)
         self.time += dt

@@ -94,11 +94,13 @@ def band_layout(
     height: float,
     growth: float = 1.1,
     halo_rows: int = 3,
+    side_margin: float = 2.1,
 ) -> ThermalBandLayout:
     """The band over the heated wall y = wall_y between side walls at x_range (module docstring).
 
     refinement: l0 / h_0 (> 1); height: the core's top above the wall [m]; growth: the row spacing ratio r (1.1: the
-    refinement case's, docs/mafl.md section 5)."""
+    refinement case's, docs/mafl.md section 5); side_margin: the points within side_margin l0 of a side wall follow
+    the particles, as the halo does."""
     l0 = params.particle_spacing
     if params.dim != 2:
         raise ParameterError(f"dim = {params.dim!r}: the thermal band is 2D")
@@ -108,7 +110,7 @@ def band_layout(
         raise ParameterError(f"band growth = {growth!r}: allowed range is (1, 1.5]")
     x0, x1 = (float(v) for v in x_range)
     width = x1 - x0
-    if width <= 2 * l0 or height < 2 * l0:
+    if width <= 2 * (side_margin + 1) * l0 or height < 2 * l0:
         raise ParameterError(f"band width {width!r} m / height {height!r} m: must be >= 2 particle spacings")
     h0 = l0 / refinement
     rows = []  # (y, h, role)
@@ -131,6 +133,10 @@ def band_layout(
     p = np.concatenate(pts)
     hh = np.concatenate(hs)
     rr = np.concatenate(roles)
+    # the ends at the side walls follow the particles (halo): the band refines the heated wall's layer, and next to a
+    # side wall, in the scene's corner flow, its T drifted from the particles' by up to 5 K in 7.5 ms (docs/boiling.md)
+    margin = side_margin * l0
+    rr[(p[:, 0] - x0 < margin) | (x1 - p[:, 0] < margin)] = 1
     reach = FIT_RATIO * hh
     ghost_pts, ghost_src, ghost_odd = [], [], []
     below = p[:, 1] < reach
@@ -379,13 +385,16 @@ def band_pool_conduction(
     waiting: float = 0.0,
     end_time: float = 0.05,
     spacing: float = 1.0e-4,
-    width: float = 2.0e-3,
+    width: float = 3.0e-3,
+    margin: float = 5.0e-4,
     band_height: float = 8.0e-4,
     time_step: float = 1.0e-4,
     viscosity: float = 8.83e-6,
     device="cpu",
 ) -> PoolConduction:
     """A still pool of water (2 mm deep, `width` wide, side walls adiabatic) on a wall raised to T_w = T_b + 14 K,
+    measured on the particles and band points more than `margin` from the side walls (the band's ends follow the
+    particles there: band_layout's side_margin),
     with the layer of a `waiting` period of conduction (erfc; 0: a step at t = 0), run end_time by the full solver
     (gravity, viscosity, pressure: the liquid stays at rest; viscosity [m^2/s] the nucleate boiling scene's 30x
     water's, at water's own the still tank's grid-scale motion stirs the layer by a few % of dT); refinement 1: the
@@ -431,15 +440,17 @@ def band_pool_conduction(
         )
     s = MPSSolver(scene, p, device=device)
     heat_capacity = p.density * p.specific_heat * spacing**2
-    start = heat_capacity * float(np.sum(s.thermal.numpy()[fluid].astype(np.float64) - t_b))
+    inner = fluid & (x[:, 0] > margin) & (x[:, 0] < width - margin)  # whole columns: the lattice's, at rest
+    start = heat_capacity * float(np.sum(s.thermal.numpy()[inner].astype(np.float64) - t_b))
     while s.time < end_time - 1e-12:
         s.step(min(time_step, end_time - s.time))
     temperature = s.thermal.numpy().astype(np.float64)
-    f = s.kinds.numpy() == FLUID
+    f = inner & (s.kinds.numpy() == FLUID)
     gained = heat_capacity * float(np.sum(temperature[f] - t_b)) - start
+    strip = spacing * len(np.unique(np.floor(x[inner, 0] / spacing)))  # the width of the measured columns
 
     def half_space(time):
-        return 2.0 * p.thermal_conductivity * (t_w - t_b) * math.sqrt(time / (math.pi * alpha)) * width
+        return 2.0 * p.thermal_conductivity * (t_w - t_b) * math.sqrt(time / (math.pi * alpha)) * strip
 
     ratio = gained / (half_space(waiting + s.time) - half_space(waiting))
     y = s.global_positions()[:, 1]
@@ -448,7 +459,8 @@ def band_pool_conduction(
     band_error = float("nan")
     if s.thermal_band is not None:
         b = s.thermal_band.numpy()
-        core = b["role"] == 0
+        bx = b["positions"][:, 0]
+        core = (b["role"] == 0) & (bx > margin) & (bx < width - margin)
         band_exact = exact(b["positions"][core, 1], waiting + s.time)
         band_error = np.abs(b["temperature"][core] - band_exact).max() / (t_w - t_b)
     return PoolConduction(refinement, float(ratio), gained / sampled, float(error), float(band_error), s.step_index)
