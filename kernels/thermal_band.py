@@ -8,7 +8,10 @@ at its own spacing, warp_mps.thermal_band). Per step (warp_mps.thermal_band.Ther
 1. `sample_particles`: each point takes from the particles within sample_radius the velocity u (Shepard mean over
    fluid and wall particles, the walls at rest: no slip), the particles' temperature (their quadratic fit) and
    whether it is active: in the liquid (the fluid particles' share of the fit weight the walls leave >=
-   liquid_fraction; a point in a bubble's void is not) and no free-surface particle within sample_radius.
+   liquid_fraction; a point in a bubble's void is not), no free-surface particle within sample_radius, and conduction
+   not outrun by convection at its spacing (cell Peclet number |u| h_i / alpha <= peclet_max). Where convection
+   dominates the Lagrangian particles carry T exactly and the Eulerian band would only add its scheme's errors
+   (near the growing bubble u ~ 0.1 m/s: |u| h / alpha ~ 30, where the limiter's upwind steps add u h / 2 = 15 alpha).
 2. `prepare_band`: the inactive points and the halo (the top rows, above the band's core) take the particles'
    temperature: the band follows the particles there, at its upper boundary and within sample_radius of an
    interface, where the particles' phase-change rule turns the heat conducted to the interface into vapour.
@@ -65,6 +68,7 @@ class BandConstants:
     wall_spacing: float  # h_0 [m]: the row spacing at the wall
     growth: float  # row spacing ratio r: h(y) ~ min(l0, h_0 + (r - 1) y)
     particle_spacing: float  # l0 [m]
+    peclet_max: float  # a point is active only where its cell Peclet number |u| h_i / alpha is at most this
 
 
 @wp.kernel
@@ -78,6 +82,7 @@ def sample_particles(
     velocities: wp.array[wp.vec3],
     temperature: wp.array[float],
     band_positions: wp.array[wp.vec3],
+    spacing: wp.array[float],
     band_velocity: wp.array[wp.vec3],
     band_active: wp.array[wp.int8],
     band_sampled: wp.array[float],
@@ -120,7 +125,8 @@ def sample_particles(
         band_velocity[i] = u / (wf + ww)
     room = wp.max(c.full_support - ww, 1.0e-6 * c.full_support)
     active = int(0)
-    if wf >= c.liquid_fraction * room and surface == 0:
+    speed = wp.length(band_velocity[i])
+    if wf >= c.liquid_fraction * room and surface == 0 and speed * spacing[i] <= c.peclet_max * c.diffusivity:
         active = 1
     band_active[i] = wp.int8(active)
     band_sampled[i] = c.saturation_temperature

@@ -48,6 +48,11 @@ LIQUID_FRACTION = 0.5
 leave: 1/2 on a plane free surface through the surface row's centres, the interface the phase-change rule holds at
 T_sat."""
 
+PECLET_MAX = 2.0
+"""A band point is active only where |u| h_i / alpha <= PECLET_MAX (the cell Peclet number below which central
+differences stay free of wiggles): the band refines the conduction layer at the wall, where the no-slip flow is slow,
+and follows the particles where they carry the heat faster than it diffuses across h_i."""
+
 SAMPLE_RATIO = 2.1
 """Radius / l0 of the particle sampling (velocity, liquid share, halo temperature)."""
 
@@ -230,6 +235,7 @@ class ThermalBand:
         c.wall_spacing = layout.wall_spacing
         c.growth = layout.growth
         c.particle_spacing = p.particle_spacing
+        c.peclet_max = PECLET_MAX
         self.constants = c
         self.alpha = c.diffusivity
         self.time_step_limit = DIFFUSION_COURANT * layout.wall_spacing**2 / c.diffusivity
@@ -280,6 +286,7 @@ class ThermalBand:
                 solver.velocities,
                 solver.thermal.temperature,
                 self.positions,
+                self.spacing,
             ],
             outputs=[self.velocity, self.active, self.sampled],
             device=self.device,
