@@ -7,6 +7,7 @@ where the band follows the particles) marked. Looks at what the band does at the
 
 import argparse
 
+import numpy as np
 import warp as wp
 
 wp.config.log_level = wp.LOG_WARNING
@@ -41,6 +42,14 @@ b = s.thermal_band.numpy()
 shown = b["role"] != 2
 xb, tb, active = b["positions"][shown], b["temperature"][shown] - 273.15, b["active"][shown] == 1
 coupled = s.thermal_band.coupled.numpy() != 0.0
+core = b["role"] == 0
+on = core & (b["active"] == 1)
+heights = b["positions"][on, 1]
+print(
+    f"band: {on.sum()} of {core.sum()} core points active ({on.sum() / core.sum():.0%}), 90 % of them below "
+    f"{1e3 * np.quantile(heights, 0.9):.2f} mm (core top {1e3 * scene.thermal_band.height:.2f} mm); "
+    f"{coupled.sum()} particles take T from the band"
+)
 centre = scene.info["bubble_centre"]
 fig, axes = plt.subplots(1, 2, figsize=(12, 3.9), gridspec_kw=dict(width_ratios=[1.6, 1]), layout="constrained")
 norm = plt.Normalize(96.0, args.wall)
