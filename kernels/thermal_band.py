@@ -40,7 +40,7 @@ at its own spacing, warp_mps.thermal_band). Per step (warp_mps.thermal_band.Ther
 import warp as wp
 
 from .constants import DUMMY, FLUID, WALL
-from .mafl import fit_basis, fit_weight, mat10, solve_spd, vec10
+from .mafl import fit_basis, fit_weight, mat10, solve_first_column, solve_spd, vec10
 from .thermal import THERMAL_FIXED
 
 wp.set_module_options({"enable_backward": False})
@@ -133,10 +133,8 @@ def sample_particles(
     if wt <= 0.0:
         return
     band_sampled[i] = tf / wt
-    e0 = vec10()
-    e0[0] = 1.0
-    z, ok = solve_spd(m, e0, 6)
-    if ok == 0:
+    z = solve_first_column(m, 6)  # the fit's value weights at the point; 0 where the fit is singular
+    if z[0] == 0.0:
         return
     t = float(0.0)
     lo = float(1.0e30)
@@ -307,10 +305,8 @@ def band_to_particles(
                     return
                 p = fit_basis(d, c.dim)
                 m += wp.outer(p, p) * w
-    e0 = vec10()
-    e0[0] = 1.0
-    z, ok = solve_spd(m, e0, 6)
-    if ok == 0:
+    z = solve_first_column(m, 6)  # the fit's value weights at the point; 0 where the fit is singular
+    if z[0] == 0.0:
         return
     t = float(0.0)
     lo = float(1.0e30)
