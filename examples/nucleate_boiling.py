@@ -125,6 +125,12 @@ if __name__ == "__main__":
     parser.add_argument("--resolution", type=int, default=60, help="Particles over the pool depth (6 mm / l0).")
     parser.add_argument("--wall-temperature", type=float, default=110.0, help="T_w [C].")
     parser.add_argument("--viscosity-factor", type=float, default=30.0, help="Liquid viscosity / water's.")
+    parser.add_argument(
+        "--band-refinement",
+        type=float,
+        default=1.0,
+        help="l0 / h_0 of the thermal band: points concentrated in the wall's boundary layer (1: none).",
+    )
     parser.add_argument("--h5", type=str, default=None, help="Also write frames to this HDF5 (H5Part) file.")
     parser.add_argument("--png-dir", type=str, default=None, help="Also write each frame as a PNG into this folder.")
     parser.add_argument("--verbose", action="store_true", help="Print per-frame information.")
@@ -142,5 +148,6 @@ if __name__ == "__main__":
             verbose=args.verbose,
             viscosity_factor=args.viscosity_factor,
             wall_temperature=273.15 + args.wall_temperature,
+            band_refinement=args.band_refinement,
         )
         play_example(example, args.num_frames, desc="nucleate boiling", quiet=args.verbose)
