@@ -138,8 +138,8 @@ def band_layout(
     p = np.concatenate(pts)
     hh = np.concatenate(hs)
     rr = np.concatenate(roles)
-    # the ends at the side walls follow the particles (halo): the band refines the heated wall's layer, and next to a
-    # side wall, in the scene's corner flow, its T drifted from the particles' by up to 5 K in 7.5 ms (docs/boiling.md)
+    # the ends at the side walls follow the particles (halo): the band is for the heated wall's layer, and next to a
+    # side wall the scene's corner flow moved its T 3 K off its rows in 15 ms (the particles' as much: docs/boiling.md)
     margin = side_margin * l0
     rr[(p[:, 0] - x0 < margin) | (x1 - p[:, 0] < margin)] = 1
     reach = FIT_RATIO * hh
