@@ -10,8 +10,9 @@ at its own spacing, warp_mps.thermal_band). Per step (warp_mps.thermal_band.Ther
    whether it is active: in the liquid (the fluid particles' share of the fit weight the walls leave >=
    liquid_fraction; a point in a bubble's void is not), no free-surface particle within sample_radius, and conduction
    not outrun by convection at its spacing (cell Peclet number |u| h_i / alpha <= peclet_max). Where convection
-   dominates the Lagrangian particles carry T exactly and the Eulerian band would only add its scheme's errors
-   (near the growing bubble u ~ 0.1 m/s: |u| h / alpha ~ 30, where the limiter's upwind steps add u h / 2 = 15 alpha).
+   dominates the Lagrangian particles carry T exactly and the Eulerian band can only add its scheme's errors: without
+   the bound the scene's latent heat rose 63 % (near the growing bubble u ~ 0.1 m/s, |u| h / alpha ~ 30, where the
+   limiter's upwind steps add u h / 2 = 15 alpha, the likely cause).
 2. `prepare_band`: the inactive points and the halo (the top rows, above the band's core) take the particles'
    temperature: the band follows the particles there, at its upper boundary and within sample_radius of an
    interface, where the particles' phase-change rule turns the heat conducted to the interface into vapour.

@@ -5,8 +5,11 @@ by overlap (kernels.thermal_band has the model and its sources).
 Why: the paper computed the nucleate boiling cycle with MPS-MAFL because it lets "the computing points [be] locally
 concentrated in thin temperature boundary layers" (section 4.3). The particles carry the flow at l0; the band's
 points are fixed (the fully Eulerian description of MPS-MAFL, section 3), at spacing h_0 = l0 / refinement on the
-wall growing by `growth` per row to l0, and carry T with MAFL's convection. The particles in the band's core take T
-from it, except at an interface, where the phase-change rule needs the particles' own conduction.
+wall growing by `growth` per row to l0, and carry T with MAFL's convection (the particles' corrected velocity). The
+particles in the band's core take T from it. The band follows the particles instead (its points take their T) within
+2.1 l0 of an interface, where the phase-change rule needs the particles' own conduction; where the flow outruns
+conduction across the band's spacing (cell Peclet number above PECLET_MAX), where the Lagrangian particles carry T
+exactly; and within side_margin l0 of a side wall.
 
 Layout (`band_layout`): rows at heights y_k above the wall (y_0 = h_0 / 2, y_{k+1} = y_k + (h_k + h_{k+1}) / 2),
 each a line of points at its own spacing (round(W / h_k) across the width W: an isotropically refined set, which the
