@@ -190,3 +190,24 @@ def test_band_follows_the_particles_at_an_interface_and_keeps_them_near_it(devic
     x = s.global_positions()
     near = np.hypot(*(x[:, :2] - centre).T) < radius + L0
     assert np.all(coupled[near] == 0.0) and np.any(coupled != 0.0)
+
+
+def test_band_keeps_to_the_maximum_principle_in_the_scenes_flow():
+    # Reference: eq. 3 with convection makes no new extrema, so every temperature stays within [T_b, T_w] (the
+    # interface's T_sat lies inside). Run: the scene's first 12.5 ms at the step size (courant 0.098) where an earlier
+    # build of the band (the predictor's u*, unclamped fits, no Peclet bound, no limiter) grew a grid-scale wiggle at a
+    # side wall, 15 K off its row by 12.5 ms on the CPU and -3000 C by 12 ms in a GPU run (docs/boiling.md, "Computing
+    # points concentrated in the boundary layer"). The present band keeps to it with its side ends active as well,
+    # with or without the limiter. Tolerance 0.01 K: float32 rounding of T ~ 380 K is 3e-5 K a step.
+    from warp_mps.boiling_analysis import run_boiling
+
+    p = scene_params(courant=0.098)
+    scene = build_scene("nucleate_boiling", p, band_refinement=4.0)
+    s = MPSSolver(scene, p, device="cpu")
+    run_boiling(s, end_time=0.0125)
+    t_b, t_w = scene.options.bulk_temperature, scene.options.wall_temperature
+    band = s.thermal_band.numpy()
+    t = band["temperature"][band["role"] != 2]
+    assert t.min() > t_b - 0.01 and t.max() < t_w + 0.01, (t.min(), t.max())
+    tp = s.thermal.numpy()[s.kinds.numpy() == 0]
+    assert tp.min() > t_b - 0.01 and tp.max() < t_w + 0.01, (tp.min(), tp.max())
