@@ -41,7 +41,7 @@ at its own spacing, warp_mps.thermal_band). Per step (warp_mps.thermal_band.Ther
 import warp as wp
 
 from .constants import DUMMY, FLUID, WALL
-from .mafl import fit_basis, fit_weight, mat10, solve_first_column, solve_spd, vec10
+from .mafl import fit_basis, fit_weight, mat10, solve_spd, vec10
 from .thermal import THERMAL_FIXED
 
 wp.set_module_options({"enable_backward": False})
@@ -102,6 +102,9 @@ def sample_particles(
     surface = int(0)
     inv = 1.0 / c.particle_spacing
     m = mat10()
+    fit = vec10()  # sum_j w_j p_j T_j
+    lo = float(1.0e30)
+    hi = float(-1.0e30)
     query = wp.hash_grid_query(grid, x, c.sample_radius)
     j = int(0)
     while wp.hash_grid_query_next(query, j):
@@ -121,6 +124,9 @@ def sample_particles(
                     wt += w
                     p = fit_basis((positions[j] - x) * inv, c.dim)
                     m += wp.outer(p, p) * w
+                    fit += p * (w * temperature[j])
+                    lo = wp.min(lo, temperature[j])
+                    hi = wp.max(hi, temperature[j])
     band_velocity[i] = wp.vec3(0.0)
     if wf + ww > 0.0:
         band_velocity[i] = u / (wf + ww)
@@ -134,22 +140,11 @@ def sample_particles(
     if wt <= 0.0:
         return
     band_sampled[i] = tf / wt
-    z = solve_first_column(m, 6)  # the fit's value weights at the point; 0 where the fit is singular
-    if z[0] == 0.0:
+    coefficients, ok = solve_spd(m, fit, 6)  # the fit's value at the point is its constant term
+    if ok == 0:
         return
-    t = float(0.0)
-    lo = float(1.0e30)
-    hi = float(-1.0e30)
-    query = wp.hash_grid_query(grid, x, c.sample_radius)
-    while wp.hash_grid_query_next(query, j):
-        kind = kinds[j]
-        if kind == FLUID or ((kind == WALL or kind == DUMMY) and conditions[j] == THERMAL_FIXED):
-            w = fit_weight(wp.length(positions[j] - x), c.sample_radius)
-            if w > 0.0:
-                t += wp.dot(fit_basis((positions[j] - x) * inv, c.dim), z) * w * temperature[j]
-                lo = wp.min(lo, temperature[j])
-                hi = wp.max(hi, temperature[j])
-    band_sampled[i] = wp.clamp(t, lo, hi)  # a fit reaching past one-sided data extrapolates: kept within it
+    # a fit reaching past one-sided data extrapolates: kept within it
+    band_sampled[i] = wp.clamp(coefficients[0], lo, hi)
 
 
 @wp.kernel
@@ -194,6 +189,9 @@ def advance_band(
     inv = 1.0 / h
     radius = c.fit_ratio
     m = mat10()
+    fit = vec10()  # sum_j w_j p_j (T_j - T_i): the fit's right-hand side
+    lo = ti
+    hi = ti
     count = neighbor_counts[i]
     for k in range(count + 1):
         j = i
@@ -204,6 +202,13 @@ def advance_band(
         if w > 0.0:
             p = fit_basis(d, c.dim)
             m += wp.outer(p, p) * w
+            fit += p * (w * (temperature[j] - ti))
+            lo = wp.min(lo, temperature[j])
+            hi = wp.max(hi, temperature[j])
+    # c of the fit of T_j - T_i: c_0 ~ 0, c_x = h T_x, c_xx = h^2 T_xx / 2, c_xy = h^2 T_xy, ...
+    coefficients, ok = solve_spd(m, fit, 6)
+    if ok == 0:
+        return  # a singular fit (not expected inside the band's lattice): the point keeps its value this step
     u = band_velocity[i]
     a = dt * inv
     diffuse = 2.0 * dt * c.diffusivity * inv * inv
@@ -213,43 +218,20 @@ def advance_band(
     rhs[3] = diffuse + a * a * u[0] * u[0]
     rhs[4] = a * a * u[0] * u[1]
     rhs[5] = diffuse + a * a * u[1] * u[1]
-    z, ok = solve_spd(m, rhs, 6)
-    if ok == 0:
-        return  # a singular fit (not expected inside the band's lattice): the point keeps its value this step
-    # the first-order upwind alternative: the foot at one spacing h upstream, T_i - |u| dt (T_i - T(x_i - h u/|u|))
-    # / h, whose Hessian term is |u| dt h / 2 along u instead of Lax-Wendroff's u^2 dt^2 / 2
-    speed = wp.length(u)
-    up = float(0.0)
-    if speed > 0.0:
-        up = a / speed  # (|u| dt h / 2) / (u^2 dt^2 / 2) in fit units, times a^2 below
-    rhs_up = rhs
-    rhs_up[3] = diffuse + a * up * u[0] * u[0]
-    rhs_up[4] = a * up * u[0] * u[1]
-    rhs_up[5] = diffuse + a * up * u[1] * u[1]
-    z_up, ok_up = solve_spd(m, rhs_up, 6)
-    increment = float(0.0)
-    increment_up = float(0.0)
-    lo = ti
-    hi = ti
-    for k in range(count):
-        j = neighbors[k, i]
-        d = (band_positions[j] - xi) * inv
-        w = fit_weight(wp.length(d), radius)
-        if w > 0.0:
-            p = fit_basis(d, c.dim)
-            dtj = temperature[j] - ti
-            increment += wp.dot(p, z) * w * dtj
-            increment_up += wp.dot(p, z_up) * w * dtj
-            lo = wp.min(lo, temperature[j])
-            hi = wp.max(hi, temperature[j])
-    t_new = ti + increment
+    t_new = ti + wp.dot(rhs, coefficients)
     if t_new < lo or t_new > hi:
         # a new extremum: the grid-scale wiggle Lax-Wendroff leaves undamped on these fits (it grew 2 % a step at a
         # side wall in the scene's flow); there the upwind step, kept within the neighbours' range (a limiter in the
-        # spirit of MAFL's ULTIMATE, kernels.mafl)
-        t_new = wp.clamp(ti + increment_up, lo, hi)
-        if ok_up == 0:
-            t_new = wp.clamp(t_new, lo, hi)
+        # spirit of MAFL's ULTIMATE, kernels.mafl). The foot one spacing h upstream, T_i - |u| dt (T_i - T(x_i - h
+        # u/|u|)) / h, has the Hessian term |u| dt h / 2 along u instead of Lax-Wendroff's u^2 dt^2 / 2.
+        speed = wp.length(u)
+        up = float(0.0)
+        if speed > 0.0:
+            up = a / speed  # (|u| dt h / 2) / (u^2 dt^2 / 2) in fit units, times a^2 below
+        rhs[3] = diffuse + a * up * u[0] * u[0]
+        rhs[4] = a * up * u[0] * u[1]
+        rhs[5] = diffuse + a * up * u[1] * u[1]
+        t_new = wp.clamp(ti + wp.dot(rhs, coefficients), lo, hi)
     temperature_out[i] = t_new
 
 
@@ -292,6 +274,9 @@ def band_to_particles(
     inv = 1.0 / h
     radius = c.fit_ratio * h
     m = mat10()
+    fit = vec10()  # sum_j w_j p_j T_j
+    lo = float(1.0e30)
+    hi = float(-1.0e30)
     query = wp.hash_grid_query(band_grid, xi, radius)
     j = int(0)
     while wp.hash_grid_query_next(query, j):
@@ -306,22 +291,13 @@ def band_to_particles(
                     return
                 p = fit_basis(d, c.dim)
                 m += wp.outer(p, p) * w
-    z = solve_first_column(m, 6)  # the fit's value weights at the point; 0 where the fit is singular
-    if z[0] == 0.0:
-        return
-    t = float(0.0)
-    lo = float(1.0e30)
-    hi = float(-1.0e30)
-    query = wp.hash_grid_query(band_grid, xi, radius)
-    while wp.hash_grid_query_next(query, j):
-        if role[j] != BAND_GHOST:
-            d = (band_positions[j] - xi) * inv
-            w = fit_weight(wp.length(d), c.fit_ratio)
-            if w > 0.0:
-                t += wp.dot(fit_basis(d, c.dim), z) * w * band_temperature[j]
+                fit += p * (w * band_temperature[j])
                 lo = wp.min(lo, band_temperature[j])
                 hi = wp.max(hi, band_temperature[j])
-    t = wp.clamp(t, lo, hi)
+    coefficients, ok = solve_spd(m, fit, 6)  # the fit's value at the particle is its constant term
+    if ok == 0:
+        return
+    t = wp.clamp(coefficients[0], lo, hi)
     coupled[i] = t - temperature[i]
     temperature[i] = t
     compensation[i] = 0.0  # eq. 3's Kahan remainder belonged to the value replaced (kernels.thermal)

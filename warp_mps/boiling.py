@@ -330,7 +330,7 @@ def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
             )
         scene.bubbles = [dataclasses.replace(b, breathing_excess=jump) for b in scene.bubbles]
     if o.band_refinement > 1.0:
-        scene.thermal_band = _thermal_band(params, o, centre, waiting)
+        scene.thermal_band = _thermal_band(params, o, centre, waiting, layer)
     scene.name = "nucleate_boiling"
     scene.options = o
     removal = (
@@ -346,15 +346,14 @@ def nucleate_boiling(params: MPSParams, options: NucleateBoilingOptions):
     return scene
 
 
-def _thermal_band(params: MPSParams, options: NucleateBoilingOptions, centre, waiting: float):
+def _thermal_band(params: MPSParams, options: NucleateBoilingOptions, centre, waiting: float, layer: float):
     """The band over the heated wall (warp_mps.thermal_band) with the scene's initial field at its own points: the
-    conduction profile, T_sat in the placed bubble and its first ring (initial_temperature)."""
-    from .thermal import thermal_diffusivity
+    conduction profile after `waiting` [s] (its layer 2 sqrt(alpha t_w) = `layer` [m] sets the band's default height),
+    T_sat in the placed bubble and its first ring (initial_temperature)."""
     from .thermal_band import band_layout, with_band_temperature
 
     o = options
     l0 = params.particle_spacing
-    layer = 2.0 * math.sqrt(thermal_diffusivity(params) * waiting) if waiting > 0 else 0.0
     height = o.band_height if o.band_height is not None else max(2.0 * layer, 8.0 * l0)
     height = min(height, o.water_depth - 4 * l0)
     layout = band_layout(

@@ -240,7 +240,6 @@ class ThermalBand:
         c.particle_spacing = p.particle_spacing
         c.peclet_max = PECLET_MAX
         self.constants = c
-        self.alpha = c.diffusivity
         self.time_step_limit = DIFFUSION_COURANT * layout.wall_spacing**2 / c.diffusivity
         self.heat_capacity = p.density * p.specific_heat * p.particle_spacing**p.dim
         table, counts = band_neighbors(local.astype(np.float64), layout.spacing, layout.role)
