@@ -15,7 +15,6 @@ import warp as wp
 
 wp.config.log_level = wp.LOG_WARNING
 
-from warp_mps import solver as solver_module  # noqa: E402
 from warp_mps.thermal_band import band_pool_conduction  # noqa: E402
 
 parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -23,17 +22,6 @@ parser.add_argument("--refinements", default="1,2,4,8", help="l0 / h_0 values (1
 parser.add_argument("--device", default="cpu")
 parser.add_argument("--png", default=None, help="plot of the step case's profiles")
 args = parser.parse_args()
-
-solvers = {}
-init = solver_module.MPSSolver.__init__
-
-
-def keep(self, *a, **k):  # the pool's solver, for the plot
-    init(self, *a, **k)
-    solvers["last"] = self
-
-
-solver_module.MPSSolver.__init__ = keep
 
 cases = [("step, 0.05 s", dict(waiting=0.0, end_time=0.05)), ("t_w = 0.7 s, +20 ms", dict(waiting=0.7, end_time=0.02))]
 profiles = {}
@@ -54,7 +42,7 @@ for label, kw in cases:
             f"{res.max_error:.4f} | {band_error} | {wall:.1f} |"
         )
         if kw["waiting"] == 0.0:
-            s = solvers["last"]
+            s = res.solver
             f = s.kinds.numpy() == 0
             x = s.global_positions()
             profiles[r] = (x[f, 1], s.thermal.numpy()[f], s.thermal_band.numpy() if s.thermal_band else None, s.time)

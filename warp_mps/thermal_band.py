@@ -386,6 +386,8 @@ class PoolConduction:
     band_max_error: float
     """The same over the band's core points (nan without a band)."""
     steps: int
+    solver: object = dataclasses.field(default=None, repr=False)
+    """The run's MPSSolver at its end (its particles' and band's fields, for plots)."""
 
 
 def band_pool_conduction(
@@ -472,4 +474,6 @@ def band_pool_conduction(
         core = (b["role"] == 0) & (bx > margin) & (bx < width - margin)
         band_exact = exact(b["positions"][core, 1], waiting + s.time)
         band_error = np.abs(b["temperature"][core] - band_exact).max() / (t_w - t_b)
-    return PoolConduction(refinement, float(ratio), gained / sampled, float(error), float(band_error), s.step_index)
+    return PoolConduction(
+        refinement, float(ratio), gained / sampled, float(error), float(band_error), s.step_index, solver=s
+    )
