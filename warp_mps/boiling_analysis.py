@@ -205,6 +205,9 @@ def run_boiling(
     next_frame = 0.0
     k = 0
 
+    def add_to_profile(x, heat):  # the wall heat binned by x, l0 bins
+        np.add.at(profile, np.clip((x / l0).astype(np.int64), 0, bins - 1), heat)
+
     def frame():
         nonlocal next_frame, k
         snap = solver.snapshot()
@@ -232,14 +235,14 @@ def run_boiling(
             solver.step(dt)
             conduction += float(flow.sum()) * dt
             conduction_rz += float(axisymmetric_heat(xq, flow * dt, axis))
-            np.add.at(profile, np.clip((xq / l0).astype(np.int64), 0, bins - 1), flow * dt)
+            add_to_profile(xq, flow * dt)
             kinds = solver.kinds.numpy()
             xy = solver.positions.numpy()
             if solver.thermal_band is not None:  # the wall's heat that reached the particles through the band
                 q = solver.thermal_band.coupling_heat()
                 conduction += float(q.sum())
                 conduction_rz += float(axisymmetric_heat(xy[:, 0], q, axis))
-                np.add.at(profile, np.clip((xy[:, 0] / l0).astype(np.int64), 0, bins - 1), q)
+                add_to_profile(xy[:, 0], q)
             y = xy[:, 1]
             t = solver.thermal.temperature.numpy().astype(np.float64)
             fluid = kinds == 0
