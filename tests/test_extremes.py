@@ -245,6 +245,7 @@ BAD_PARAMS = {
         "surface",
         "potential_calibration = 'surface': allowed values are 'energy', 'stress'",
     ),
+    "potential_share": (1.0, "potential_share = 1.0: must be below 1"),
     # issue 9 (engineer C, second slice)
     "bubble_keep_fragment_vapour": (1, "bubble_keep_fragment_vapour = 1: allowed values are True, False"),
     # issue 5: multigrid preconditioner

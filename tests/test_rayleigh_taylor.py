@@ -68,3 +68,52 @@ def test_the_void_starts_at_the_pressure_of_the_layer_on_it():
 def test_roof_scene_refuses_an_amplitude_that_reaches_the_bed():
     with pytest.raises(ParameterError, match="amplitude"):
         roof_scene(1e-3, width=0.012, depth=0.006, gap=0.003, amplitude=0.003)
+
+
+def test_the_hybrid_splits_sigma_between_the_curvature_and_the_potential():
+    # potential_share f: the curvature's Dirichlet value carries (1 - f) sigma, the pair potential's C is f times
+    # the potential model's (both linear in sigma, so the split is exact)
+    from warp_mps.params import MPSParams
+    from warp_mps.potential_tension import potential_coefficient
+    from warp_mps.surface_tension import surface_tension_constants
+
+    base = MPSParams(particle_spacing=2.5e-4, surface_tension=0.0589)
+    hybrid = base.replace(potential_share=0.3)
+    potential = base.replace(surface_tension_model="potential")
+    assert surface_tension_constants(hybrid).sigma == pytest.approx(0.7 * 0.0589, rel=1e-6)
+    assert potential_coefficient(hybrid) == pytest.approx(0.3 * potential_coefficient(potential), rel=1e-12)
+    assert surface_tension_constants(base).sigma == pytest.approx(0.0589, rel=1e-6)
+
+
+def _stable_roof(changes, end_time):
+    from warp_mps.rayleigh_taylor import roof_run
+
+    # W = 6 mm < 7.87 mm: surface tension holds every mode of the layer (linear theory: the first oscillates at
+    # 60.5 / s); W / l0 = 24 at l0 = 0.25 mm, water at 100 C and its own viscosity
+    base = {"surface_tension": 0.0589, "bubble_keep_fragment_vapour": True}
+    return roof_run(
+        spacing=2.5e-4, width=0.006, depth=0.006, gap=0.002, amplitude=2.5e-4, end_time=end_time, changes=base | changes
+    )
+
+
+def test_a_third_of_sigma_in_the_potential_holds_a_roof_that_surface_tension_holds():
+    # Reference: linear theory of the layer (roof_linear_history): the first mode starts at a_0 (~1.4 l0 as cut)
+    # and swings to -0.64 a_0 on average over 35-40 ms (first minimum -a_0 at 52 ms), never growing. a_1 is fitted
+    # to the void's raster (cells of l0 / 2) over 24 columns of a roof ~0.6 l0 rough: a reading scatters by
+    # ~0.25 l0 from step to step, so the run is read in 5 ms means: none above a_0 + 0.25 l0 (no growth), and the
+    # last (35-40 ms) below -0.4 a_0 (the swing through zero; measured -0.69 a_0). "Holds": at most 5 particles
+    # in the void (measured 0-3; the curvature model alone has 12 there by 14 ms, test below).
+    run = _stable_roof({"potential_share": 0.3}, 0.04)
+    l0, a0 = 2.5e-4, run["mode"][0]
+    t, a = run["times"], run["mode"]
+    means = [a[(t >= s) & (t < s + 0.005)].mean() for s in np.arange(0.0, 0.04, 0.005)]
+    assert run["rain"].max() <= 5
+    assert max(abs(m) for m in means) <= a0 + 0.25 * l0
+    assert means[-1] < -0.4 * a0
+
+
+@pytest.mark.slow
+def test_the_curvature_model_alone_lets_the_roof_rain():
+    # the finding the hybrid answers (docs/boiling.md): no restoring below ~5 l0, the roof rains within 10-15 ms
+    run = _stable_roof({}, 0.04)
+    assert run["rain"].max() > 5

@@ -33,6 +33,7 @@ parser.add_argument("--amplitude", type=float, default=0.0, help="a_0 [m] of the
 parser.add_argument("--end-time", type=float, default=0.12, help="[s]")
 parser.add_argument("--settle", type=float, default=0.1, help="[s] of settling before the cut")
 parser.add_argument("--time-step-max", type=float, default=4e-4, help="[s]")
+parser.add_argument("--frames", type=int, default=6, help="snapshots evenly over the run, plotted")
 parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] (0 = off)")
 parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field")
 parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
@@ -58,7 +59,7 @@ run = roof_run(
     end_time=args.end_time,
     settle=args.settle,
     time_step_max=args.time_step_max,
-    frames=6,
+    frames=args.frames,
     device=args.device,
     changes=changes,
     stop=(lambda: time.time() - t0 > args.wall_limit) if args.wall_limit > 0 else None,
@@ -71,10 +72,12 @@ n2 = run["n2"][0]
 kind = f"grows at n = {np.sqrt(n2):.2f} / s" if n2 > 0 else f"oscillates at {np.sqrt(-n2):.2f} / s"
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps, W / l0 = {args.width / args.spacing:.0f}; "
       f"linear theory: the first mode {kind}")  # fmt: skip
-print("   t [s]   a_1 [mm]   theory [mm]   roughness [mm]   rained   V_b / V_0   voids")
+print("   t [s]   a_1 [mm]   theory [mm]   roughness [mm]   rained   V_b / V_0   voids   p_b [Pa]   m_v / m_v0  vented")
+m0 = run["vapour_mass"][0]
 for i in range(0, len(t), max(1, len(t) // 25)):
     print(f"  {t[i]:6.4f}   {a[i] * 1e3:7.3f}   {theory[i] * 1e3:9.3f}   {run['roughness'][i] * 1e3:12.3f}   "
-          f"{run['rain'][i]:6d}   {run['volume'][i] / run['volume'][0]:8.3f}   {run['count'][i]:5d}")  # fmt: skip
+          f"{run['rain'][i]:6d}   {run['volume'][i] / run['volume'][0]:8.3f}   {run['count'][i]:5d}   "
+          f"{run['pressure'][i]:8.1f}   {run['vapour_mass'][i] / m0:9.3f}   {run['vented'][i] / m0:6.3f}")  # fmt: skip
 fit = fitted_growth_rate(run, args.width)
 if fit is not None:
     n, n_theory, (ta, tb) = fit
@@ -101,13 +104,15 @@ fig.tight_layout()
 fig.savefig(f"{args.out}/rayleigh_taylor.png", dpi=120)
 frames = run["frames"]
 if frames:
+    top = (gap + depth) * 1e3 + 2.0  # the liquid and a little above: the tank is 50 mm taller
     fig, axes = plt.subplots(1, len(frames), figsize=(2.0 * len(frames), 2.6), squeeze=False)
     for ax, (tf, x, kinds) in zip(axes[0], frames, strict=True):
         f = kinds == 0
         ax.scatter(x[f, 0] * 1e3, x[f, 1] * 1e3, s=0.2, c="tab:blue")
         ax.scatter(x[~f, 0] * 1e3, x[~f, 1] * 1e3, s=0.2, c="0.5")
         ax.set_aspect("equal")
-        ax.set_title(f"{tf * 1e3:.0f} ms", fontsize=8)
+        ax.set_ylim(-1.5, top)
+        ax.set_title(f"{tf * 1e3:.1f} ms", fontsize=8)
         ax.set_xticks([])
         ax.set_yticks([])
     fig.tight_layout()

@@ -295,6 +295,15 @@ class MPSParams:
     over the cut's orientation, equals sigma: the mechanical tension that a round drop's Laplace jump follows; 1.109x
     the energy's C at the defaults). The walls keep C_lw = C (1 + cos contact_angle) / 2 under either.
     warp_mps.potential_tension.potential_coefficient, docs/boiling.md."""
+    potential_share: float = 0.0
+    """Issue 9, session 13: with surface_tension_model "curvature", the share of sigma carried by the pair potential
+    (its C set from share x sigma, walls C_lw as above), the rest by the curvature's Dirichlet value (1 - share) sigma
+    kappa; 0 = the curvature model alone. Why (docs/boiling.md, "A liquid layer on vapour"): the curvature estimate
+    restores no shape shorter than ~5 l0, so under gravity a bubble's roof rains at the particle scale, where
+    surface tension holds every wavelength below 2 pi sqrt(sigma / (rho g)); a pair potential pulls at the particle
+    scale, and a restoring acceleration share x sigma k^2 / rho above g k needs only share >~ rho g / (sigma k^2) at
+    k = 2 pi / (4 l0) (0.4 % at l0 = 0.25 mm, 26 % at 2 mm). The long waves keep the curvature's jump, which is
+    within 2 % where the potential's is 3-19 % off."""
     # -- issue 9, session 7: tension inside the liquid (docs/boiling.md, "What shoots a particle"). Read only with
     # clamp_negative_pressure False; at False nothing is launched.
     clamp_interior_negative_pressure: bool = False
@@ -430,7 +439,19 @@ class MPSParams:
             raise ParameterError(
                 f"potential_zero = {self.potential_zero!r}: must be below potential_radius = {self.potential_radius!r}"
             )
-        if self.surface_tension > 0.0 and self.surface_tension_model == "potential":
+        _check_range("potential_share", self.potential_share, 0.0, 1.0)
+        if self.potential_share >= 1.0:
+            raise ParameterError(
+                f"potential_share = {self.potential_share!r}: must be below 1 (all of sigma in the potential is "
+                'surface_tension_model = "potential")'
+            )
+        if self.potential_share > 0.0 and self.surface_tension_model != "curvature":
+            raise ParameterError(
+                f"potential_share = {self.potential_share!r}: a share of the curvature model's sigma, not with "
+                f"surface_tension_model = {self.surface_tension_model!r}"
+            )
+        hybrid = self.surface_tension_model == "curvature" and self.potential_share > 0.0
+        if self.surface_tension > 0.0 and (self.surface_tension_model == "potential" or hybrid):
             reach = self.search_radius_ratio - 2.0 * self.courant
             if self.potential_radius > reach:
                 raise ParameterError(
@@ -438,7 +459,7 @@ class MPSParams:
                     "reach (search radius less 2 courant; raise neighbor_skin)"
                 )
             for name in ("outermost_surface_rows", "interface_shifting"):
-                if getattr(self, name):
+                if not hybrid and getattr(self, name):
                     raise ParameterError(
                         f"{name} = {getattr(self, name)!r}: an option of the curvature model, not with "
                         'surface_tension_model = "potential"'

@@ -189,14 +189,18 @@ def potential_coefficient(params) -> float:
     """C of the fluid-fluid pairs [N/m^3 in 2D, N/m^2 in 3D]: sigma over the lattice's surface energy per unit C
     (params.potential_calibration = "energy": surface_energy_per_coefficient along a lattice axis, Kondo et al.) or
     over its orientation-averaged surface stress ("stress": mean_surface_stress_per_coefficient, 2D only); r_e =
-    potential_radius l0, r_0 = potential_zero l0."""
+    potential_radius l0, r_0 = potential_zero l0. With the curvature model, the potential's share of sigma
+    (params.potential_share) only."""
     l0 = params.particle_spacing
     zero = params.potential_zero * l0
+    sigma = params.surface_tension
+    if params.surface_tension_model == "curvature":  # the hybrid: the potential carries potential_share of sigma
+        sigma *= params.potential_share
     if params.potential_calibration == "stress":
         if params.dim != 2:
             raise ValueError('potential_calibration = "stress" is computed for 2D lattices only')
-        return params.surface_tension / mean_surface_stress_per_coefficient(params.potential_radius, l0, zero=zero)
-    return params.surface_tension / surface_energy_per_coefficient(params.dim, params.potential_radius, l0, zero=zero)
+        return sigma / mean_surface_stress_per_coefficient(params.potential_radius, l0, zero=zero)
+    return sigma / surface_energy_per_coefficient(params.dim, params.potential_radius, l0, zero=zero)
 
 
 def cohesive_tension(params) -> float:

@@ -149,7 +149,8 @@ def roof_run(
     Returns histories times, mode (the first mode's amplitude a_1: the void's roof profile fitted by c_0 + a_1
     cos(pi x / W), columns at least 2 l0 from the walls), roughness (rms of the profile about that fit [m]), rain
     (fluid particles more than l0 below the roof of their column: fallen into the void), volume (the void's V_b),
-    count (bubbles); theory (a_1 of linear theory from the fitted a_1 at the first step), n2 (roof_modes), steps,
+    count (bubbles), pressure (its p_b, gauge [Pa]), vapour_mass (its m_v) and vented (VapourBubbles.vented_mass)
+    [kg/m]; theory (a_1 of linear theory from the fitted a_1 at the first step), n2 (roof_modes), steps,
     frames (time, positions, kinds)."""
     from .solver import MPSSolver
 
@@ -169,7 +170,7 @@ def roof_run(
     k = np.pi / width
     capillary = p.surface_tension / p.density
     frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
-    times, mode, rough, rain, volume, count, snaps = [], [], [], [], [], [], []
+    times, mode, rough, rain, volume, count, pressure, mass, vented, snaps = [], [], [], [], [], [], [], [], [], []
     steps = 0
     while solver.time < end_time - 1e-12:
         solver.step()
@@ -181,17 +182,20 @@ def roof_run(
         xs, roof = _roof_profile(big.cells, cell)
         inner = (xs > 2.0 * spacing) & (xs < width - 2.0 * spacing)
         basis = np.stack([np.ones(inner.sum()), np.cos(k * xs[inner])], axis=1)
-        coef, *_ = np.linalg.lstsq(basis, roof[inner], rcond=None)
+        coef = np.linalg.lstsq(basis, roof[inner], rcond=None)[0] if inner.sum() >= 3 else np.full(2, np.nan)
         snap = solver.snapshot()
         x, kinds = snap["positions"], snap["kinds"]
         fluid = kinds == 0
         col = np.clip(np.round((x[fluid, 0] - xs[0]) / cell).astype(np.int64), 0, len(xs) - 1)
         times.append(solver.time)
         mode.append(float(coef[1]))
-        rough.append(float(np.sqrt(np.mean((roof[inner] - basis @ coef) ** 2))))
+        rough.append(float(np.sqrt(np.mean((roof[inner] - basis @ coef) ** 2))) if inner.sum() >= 3 else np.nan)
         rain.append(int((x[fluid, 1] < roof[col] - spacing).sum()))
         volume.append(big.volume)
         count.append(len(bubbles))
+        pressure.append(big.pressure - p.ambient_pressure)
+        mass.append(big.vapour_mass)
+        vented.append(solver.bubbles.vented_mass)
         if frame_times and solver.time >= frame_times[0] - 1e-12:
             frame_times.pop(0)
             snaps.append((solver.time, x, kinds))
@@ -207,6 +211,9 @@ def roof_run(
         "rain": np.array(rain),
         "volume": np.array(volume),
         "count": np.array(count),
+        "pressure": np.array(pressure),
+        "vapour_mass": np.array(mass),
+        "vented": np.array(vented),
         "theory": theory,
         "n2": roof_modes(k, depth, p.gravity, capillary),
         "steps": steps,
@@ -223,7 +230,7 @@ def fitted_growth_rate(run: dict, width: float, *, low: float = 1.5, high: float
     if len(t) < 5:
         return None
     window = (theory > low * theory[0]) & (theory < high * width / np.pi)
-    if window.sum() < 5 or np.any(a[window] <= 0.0):
+    if window.sum() < 5 or not np.all(a[window] > 0.0):  # (nan: a pinched roof)
         return None
     n_mps = float(np.polyfit(t[window], np.log(a[window]), 1)[0])
     n_theory = float(np.polyfit(t[window], np.log(theory[window]), 1)[0])

@@ -207,6 +207,10 @@ class MPSSolver:
             from .surface_tension import SurfaceTensionStage
 
             self.surface_tension = SurfaceTensionStage(self)
+            if params.potential_share > 0.0:  # the hybrid: the potential's pull at the particle scale too
+                from .potential_tension import PotentialTensionStage
+
+                self._potential_tension = PotentialTensionStage(self)
         self.phase_change = None  # issue 9: evaporation at the free surface (warp_mps.phase_change)
         if "phase_change" in scene.physics:
             from .phase_change import PhaseChangeStage

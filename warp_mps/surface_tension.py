@@ -42,7 +42,7 @@ def surface_tension_constants(params) -> KS.SurfaceTensionConstants:
     c = KS.SurfaceTensionConstants()
     c.radius = params.curvature_fit_radius * l0
     c.offset = 0.5 * l0
-    c.sigma = params.surface_tension
+    c.sigma = params.surface_tension * (1.0 - params.potential_share)  # the rest in the pair potential, if any
     c.curvature_limit = 1.0 / l0  # a radius below one spacing is not resolved; caps a fit over a stray cluster
     c.contact_enabled = int(params.contact_angle != 90.0)
     c.cos_contact = math.cos(math.radians(params.contact_angle))
