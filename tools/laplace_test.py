@@ -64,7 +64,7 @@ def run(args) -> dict:
         if not outer.any():  # every particle left the interface test (a burst drop): no radius to measure
             outer = surface
         virial = np.nan  # the pair tension the interior carries, from its own configuration (potential model)
-        if p.surface_tension_model == "potential":
+        if p.surface_tension_model == "potential" or p.potential_share > 0.0:  # (the hybrid too)
             from warp_mps.potential_tension import virial_tension
 
             virial = float(virial_tension(snap["positions"], snap["kinds"], p, inner).mean()) / laplace
@@ -113,7 +113,7 @@ def run(args) -> dict:
             f"max|u| = {out['umax']:.4g} m/s, Ca = mu max|u| / sigma = {out['capillary']:.3g}; {wall:.1f} s wall"
         )
         print(f"  of which the centroid's: max {out['drift']:.3g} m/s; max|u - u_centroid| = {out['relative']:.3g} m/s")
-        if p.surface_tension_model == "potential":
+        if p.surface_tension_model == "potential" or p.potential_share > 0.0:  # (the hybrid too)
             # the pressure also carries the potential's cohesive tension T (docs/boiling.md, "Inter-particle
             # potential"): the jump sigma / R is P_in - P_flat, measured from two drops of the same l0
             # and, frame by frame, the virial tension T_vir of the interior's own configuration
