@@ -107,6 +107,7 @@ def test_a_third_of_sigma_in_the_potential_holds_a_roof_that_surface_tension_hol
     l0, a0 = 2.5e-4, run["mode"][0]
     t, a = run["times"], run["mode"]
     means = [a[(t >= s) & (t < s + 0.005)].mean() for s in np.arange(0.0, 0.04, 0.005)]
+    assert run["ended"] == "end_time"
     assert run["rain"].max() <= 5
     assert max(abs(m) for m in means) <= a0 + 0.25 * l0
     assert means[-1] < -0.4 * a0

@@ -70,8 +70,9 @@ if args.pickle:
 t, a, theory = run["times"], run["mode"], run["theory"]
 n2 = run["n2"][0]
 kind = f"grows at n = {np.sqrt(n2):.2f} / s" if n2 > 0 else f"oscillates at {np.sqrt(-n2):.2f} / s"
-print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps, W / l0 = {args.width / args.spacing:.0f}; "
-      f"linear theory: the first mode {kind}")  # fmt: skip
+ended = {"end_time": "", "filled": " (the liquid closed the void)", "stopped": " (the wall-time limit)"}[run["ended"]]
+print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps to t = {t[-1]:.4f} s{ended}, "
+      f"W / l0 = {args.width / args.spacing:.0f}; linear theory: the first mode {kind}")  # fmt: skip
 print("   t [s]   a_1 [mm]   theory [mm]   roughness [mm]   rained   V_b / V_0   voids   p_b [Pa]   m_v / m_v0  vented")
 m0 = run["vapour_mass"][0]
 for i in range(0, len(t), max(1, len(t) // 25)):
@@ -93,6 +94,9 @@ axes[0].plot(t, a * 1e3, label="MPS: a_1")
 axes[0].plot(t, theory * 1e3, "--", color="k", label="linear theory")
 axes[0].set_xlabel("t [s]")
 axes[0].set_ylabel("first mode's amplitude [mm]")
+reach = 1.3 * np.nanmax(np.abs(a)) * 1e3  # the linear theory runs on past the void's height: keep MPS's range
+axes[0].set_ylim(-reach, reach)
+axes[0].axhline(gap * 1e3, color="0.6", lw=0.8, ls=":")  # a_1 = G: the roof's trough reaches the bed
 axes[0].legend(fontsize=7)
 axes[1].plot(t, run["rain"], label="particles in the void")
 axes[1].plot(t, run["roughness"] / args.spacing, label="roughness / l0")

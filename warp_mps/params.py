@@ -266,8 +266,9 @@ class MPSParams:
     0 = off. Needs surface_tension > 0; not with particle_shifting (issue 8's, which moves the particles under
     the surface across it)."""
     # -- issue 9 (engineer C, second slice): vapour kept through l0-scale fragmentation (warp_mps.bubbles). Read only
-    # with 'bubbles'; the default (False) is engineer B's rule.
-    bubble_keep_fragment_vapour: bool = False
+    # with 'bubbles'. The default was engineer B's rule (False) until session 14: it leaks vapour wherever a roof
+    # sheds slivers (27 % of a void's vapour in 67 ms under a 6 mm roof, docs/boiling.md, "A liquid layer on vapour").
+    bubble_keep_fragment_vapour: bool = True
     """True: the part of a bubble's void that became a hole smaller than bubble_minimum_area (a particle crossing a
     small bubble cuts off a sliver, counted as liquid) gives its share of the vapour to the bubble's other parts
     instead of venting it; the share that opened into the atmosphere still vents. False: both vent (B's rule). At

@@ -150,8 +150,8 @@ def roof_run(
     cos(pi x / W), columns at least 2 l0 from the walls), roughness (rms of the profile about that fit [m]), rain
     (fluid particles more than l0 below the roof of their column: fallen into the void), volume (the void's V_b),
     count (bubbles), pressure (its p_b, gauge [Pa]), vapour_mass (its m_v) and vented (VapourBubbles.vented_mass)
-    [kg/m]; theory (a_1 of linear theory from the fitted a_1 at the first step), n2 (roof_modes), steps,
-    frames (time, positions, kinds)."""
+    [kg/m]; theory (a_1 of linear theory from the fitted a_1 at the first step), n2 (roof_modes), steps, ended
+    ("end_time", "filled": the liquid closed the void, or "stopped" by `stop`), frames (time, positions, kinds)."""
     from .solver import MPSSolver
 
     scene, p = roof_scene(
@@ -171,12 +171,13 @@ def roof_run(
     capillary = p.surface_tension / p.density
     frame_times = list(np.linspace(0.0, end_time, frames)) if frames else []
     times, mode, rough, rain, volume, count, pressure, mass, vented, snaps = [], [], [], [], [], [], [], [], [], []
-    steps = 0
+    steps, ended = 0, "end_time"
     while solver.time < end_time - 1e-12:
         solver.step()
         steps += 1
         bubbles = solver.bubbles.bubbles
         if not bubbles:
+            ended = "filled"  # the liquid closed the void (its vapour counted as vented)
             break
         big = max(bubbles.values(), key=lambda b: b.volume)
         xs, roof = _roof_profile(big.cells, cell)
@@ -200,6 +201,7 @@ def roof_run(
             frame_times.pop(0)
             snaps.append((solver.time, x, kinds))
         if stop is not None and stop():
+            ended = "stopped"
             break
     times = np.array(times)
     mode = np.array(mode)
@@ -217,6 +219,7 @@ def roof_run(
         "theory": theory,
         "n2": roof_modes(k, depth, p.gravity, capillary),
         "steps": steps,
+        "ended": ended,
         "frames": snaps,
     }
 
