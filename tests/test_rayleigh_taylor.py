@@ -90,7 +90,7 @@ def _stable_roof(changes, end_time):
 
     # W = 6 mm < 7.87 mm: surface tension holds every mode of the layer (linear theory: the first oscillates at
     # 60.5 / s); W / l0 = 24 at l0 = 0.25 mm, water at 100 C and its own viscosity
-    base = {"surface_tension": 0.0589, "bubble_keep_fragment_vapour": True}
+    base = {"surface_tension": 0.0589}
     return roof_run(
         spacing=2.5e-4, width=0.006, depth=0.006, gap=0.002, amplitude=2.5e-4, end_time=end_time, changes=base | changes
     )
@@ -102,12 +102,15 @@ def test_a_third_of_sigma_in_the_potential_holds_a_roof_that_surface_tension_hol
     # to the void's raster (cells of l0 / 2) over 24 columns of a roof ~0.6 l0 rough: a reading scatters by
     # ~0.25 l0 from step to step, so the run is read in 5 ms means: none above a_0 + 0.25 l0 (no growth), and the
     # last (35-40 ms) below -0.4 a_0 (the swing through zero; measured -0.69 a_0). "Holds": at most 5 particles
-    # in the void (measured 0-3; the curvature model alone has 12 there by 14 ms, test below).
+    # in the void (measured 0-3; the curvature model alone has 12 there by 14 ms, test below). The vapour is kept
+    # (bubble_keep_fragment_vapour, the default): m_v at 40 ms at least 0.97 m_v0 (measured 0.990; with B's rule,
+    # venting every sliver the rough roof cuts off, 0.857).
     run = _stable_roof({"potential_share": 0.3}, 0.04)
     l0, a0 = 2.5e-4, run["mode"][0]
     t, a = run["times"], run["mode"]
     means = [a[(t >= s) & (t < s + 0.005)].mean() for s in np.arange(0.0, 0.04, 0.005)]
     assert run["ended"] == "end_time"
+    assert run["vapour_mass"][-1] >= 0.97 * run["vapour_mass"][0]
     assert run["rain"].max() <= 5
     assert max(abs(m) for m in means) <= a0 + 0.25 * l0
     assert means[-1] < -0.4 * a0
