@@ -157,6 +157,28 @@ def test_param_options_of_the_tools_are_typed_and_refuse_scene_keys():
         parse_param_options(["relaxation"])
 
 
+def test_run_options_of_the_bubble_tools():
+    # tools/bubble_rise.py, taylor_bubble.py and rayleigh_taylor.py: --surface-tension joins the --set changes when
+    # on; the wall-time stop fires only after its limit, and never with none
+    import argparse
+    import time
+
+    from warp_mps.cli import add_run_options, run_changes, wall_time_stop
+
+    parser = argparse.ArgumentParser()
+    add_run_options(parser, "the rise")
+    args = parser.parse_args(["--surface-tension", "0.0589", "--set", "potential_share=0.3"])
+    assert run_changes(args) == {"potential_share": 0.3, "surface_tension": 0.0589}
+    assert run_changes(parser.parse_args([])) == {}
+    with pytest.raises(ParameterError, match="unknown key"):
+        run_changes(parser.parse_args(["--set", "tank_width=1"]))
+    assert wall_time_stop(0.0) is None
+    stop = wall_time_stop(0.05)
+    assert not stop()
+    time.sleep(0.06)
+    assert stop()
+
+
 def test_scene_geometry_3d_and_walls():
     # 3D column a x 2a x depth at l0 = a/5; wall layers: ceil(4.0) = 4 around the tank, open top.
     p = MPSParams(dim=3, particle_spacing=0.146 / 5)

@@ -310,11 +310,13 @@ def test_default_potential_has_no_unstable_lattice_mode_and_kondos_has():
     assert smallest(p.potential_radius, 1.0) < -1.0
 
 
-def _drop_run(resolution: float, end_time: float, device, radius: float = 1.0e-3, calibration: str = "energy") -> dict:
+def _drop_run(
+    resolution: float, end_time: float, device, radius: float = 1.0e-3, calibration: str = "energy", share: float = 0.0
+) -> dict:
     """The Laplace drop (R = 1 mm unless given, water at 100 C with its own viscosity, zero gravity) under the
-    potential, steps of 1e-5 s (0.4 of the capillary limit at l0 = 62.5 um; an adaptive step moves eq. 10's
-    density-source pressure, ~1/dt^2, by +-70 % of sigma/R each time the step changes); frames every 1 ms, averages
-    over t >= 5 ms."""
+    potential (or, with share > 0, the curvature model with that potential_share of sigma in it), steps of 1e-5 s
+    (0.4 of the capillary limit at l0 = 62.5 um; an adaptive step moves eq. 10's density-source pressure, ~1/dt^2,
+    by +-70 % of sigma/R each time the step changes); frames every 1 ms, averages over t >= 5 ms."""
     from warp_mps.surface_tension import static_drop
 
     p = MPSParams(
@@ -322,7 +324,8 @@ def _drop_run(resolution: float, end_time: float, device, radius: float = 1.0e-3
         density=RHO,
         kinematic_viscosity=2.94e-7,
         surface_tension=SIGMA,
-        surface_tension_model="potential",
+        surface_tension_model="curvature" if share > 0.0 else "potential",
+        potential_share=share,
         potential_calibration=calibration,
         fixed_time_step=1.0e-5,
     )
@@ -387,6 +390,21 @@ def test_laplace_jump_with_the_stress_calibration(device):
     assert out["strays"] == 0
     assert out["scatter"] < 0.05
     assert abs(out["jump"] - 1.0) < 0.30
+
+
+@pytest.mark.slow
+def test_the_hybrid_holds_the_laplace_jump_at_water_viscosity(device):
+    """Issue 9, item 2 with potential_share = 0.3, the share that holds the stable roof (docs/boiling.md, "A liquid
+    layer on vapour"): R/l0 = 16, water's own viscosity, no velocity filter, steps of 1e-5 s, 100 ms (~2 min on a
+    CPU). The jump (P_in - T) / (sigma/R), T the lattice's cohesive tension of the potential's share (226 Pa,
+    3.8 sigma/R, known to ~1 %: 0.04 sigma/R), within the issue's 5 %. Measured 1.0096 (0.2: 1.0555). Not robust
+    to the step: tools/laplace_test.py's adaptive step (at most the capillary limit, 2.5e-5 s) reads 0.945 (0.2: 0.999).
+    The curvature model alone breaks up at this viscosity by 27 ms; the drop stays round (scatter below 0.05:
+    measured 0.025)."""
+    out = _drop_run(16.0, 0.1, device, share=0.3)
+    assert out["strays"] == 0
+    assert out["scatter"] < 0.05
+    assert abs(out["jump"] - 1.0) < 0.05
 
 
 @pytest.mark.slow

@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 import warp as wp  # noqa: E402
 
 from warp_mps.bubbles import rise_run  # noqa: E402
-from warp_mps.cli import parse_param_options  # noqa: E402
+from warp_mps.cli import add_run_options, parse_param_options, wall_time_stop  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
 
@@ -38,12 +38,8 @@ parser.add_argument("--depth", type=float, default=0.15)
 parser.add_argument("--height", type=float, default=0.03)
 parser.add_argument("--time-step-max", type=float, default=8e-4)
 parser.add_argument("--out", default="docs/boiling")
-parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] on the rise (0 = off)")
 parser.add_argument("--outermost-rows", action="store_true", help="MPSParams.outermost_surface_rows")
-parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field on the rise")
-parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
-parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the rise stops (0: none)")
-parser.add_argument("--pickle", default="", help="also save the run's histories and frames to this pickle")
+add_run_options(parser, "the rise")
 parser.add_argument("--settle-with-tension", action="store_true", help="settle the tank with the rise's parameters")
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)  # the plots at the end: fail now, not after the run
@@ -64,7 +60,7 @@ run = rise_run(
     changes=parse_param_options(args.set),
     settle_with_surface_tension=args.settle_with_tension,
     device=args.device,
-    stop=(lambda: time.time() - t0 > args.wall_limit) if args.wall_limit > 0 else None,
+    stop=wall_time_stop(args.wall_limit),
 )
 if args.pickle:
     with open(args.pickle, "wb") as f:

@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import warp as wp  # noqa: E402
 
-from warp_mps.cli import parse_param_options  # noqa: E402
+from warp_mps.cli import add_run_options, run_changes, wall_time_stop  # noqa: E402
 from warp_mps.rayleigh_taylor import fitted_growth_rate, roof_run  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
@@ -34,18 +34,12 @@ parser.add_argument("--end-time", type=float, default=0.12, help="[s]")
 parser.add_argument("--settle", type=float, default=0.1, help="[s] of settling before the cut")
 parser.add_argument("--time-step-max", type=float, default=4e-4, help="[s]")
 parser.add_argument("--frames", type=int, default=6, help="snapshots evenly over the run, plotted")
-parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] (0 = off)")
-parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field")
-parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
-parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the run stops (0: none)")
 parser.add_argument("--out", default="docs/boiling", help="folder of the two PNGs")
-parser.add_argument("--pickle", default="", help="also save the run to this pickle")
+add_run_options(parser)
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)  # fail now, not after the run
 
-changes = parse_param_options(args.set)
-if args.surface_tension > 0.0:
-    changes["surface_tension"] = args.surface_tension
+changes = run_changes(args)
 depth = args.depth or args.width
 gap = args.gap or 0.25 * args.width
 amplitude = args.amplitude or 0.04 * args.width
@@ -62,7 +56,7 @@ run = roof_run(
     frames=args.frames,
     device=args.device,
     changes=changes,
-    stop=(lambda: time.time() - t0 > args.wall_limit) if args.wall_limit > 0 else None,
+    stop=wall_time_stop(args.wall_limit),
 )
 if args.pickle:
     with open(args.pickle, "wb") as f:

@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 import warp as wp  # noqa: E402
 
 from warp_mps.bubbles import taylor_run  # noqa: E402
-from warp_mps.cli import parse_param_options  # noqa: E402
+from warp_mps.cli import add_run_options, run_changes, wall_time_stop  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
 
@@ -37,18 +37,12 @@ parser.add_argument("--bottom", type=float, default=1.0, help="height of the bub
 parser.add_argument("--end-time", type=float, default=0.6, help="[s]")
 parser.add_argument("--fit-start", type=float, default=0.15, help="[s]")
 parser.add_argument("--time-step-max", type=float, default=4e-4, help="[s]")
-parser.add_argument("--surface-tension", type=float, default=0.0, help="sigma [N/m] (0 = off)")
-parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="MPSParams field")
-parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
-parser.add_argument("--wall-limit", type=float, default=0.0, help="[s] of wall time, then the rise stops (0: none)")
 parser.add_argument("--out", default="docs/boiling", help="folder of the two PNGs")
-parser.add_argument("--pickle", default="", help="also save the run to this pickle")
+add_run_options(parser, "the rise")
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)  # fail now, not after the run
 
-changes = parse_param_options(args.set)
-if args.surface_tension > 0.0:
-    changes["surface_tension"] = args.surface_tension
+changes = run_changes(args)
 t0 = time.time()
 run = taylor_run(
     spacing=args.spacing,
@@ -63,7 +57,7 @@ run = taylor_run(
     frames=6,
     device=args.device,
     changes=changes,
-    stop=(lambda: time.time() - t0 > args.wall_limit) if args.wall_limit > 0 else None,
+    stop=wall_time_stop(args.wall_limit),
 )
 if args.pickle:
     with open(args.pickle, "wb") as f:

@@ -68,6 +68,35 @@ def parse_param_options(items: list[str]) -> dict:
     return params
 
 
+def add_run_options(parser: argparse.ArgumentParser, subject: str = "the run") -> None:
+    """The options the bubble tools of issue 9 share (tools/bubble_rise.py, taylor_bubble.py, rayleigh_taylor.py):
+    --surface-tension, --set, --device, --wall-limit and --pickle; read them with run_changes and wall_time_stop."""
+    parser.add_argument("--surface-tension", type=float, default=0.0, help=f"sigma [N/m] on {subject} (0 = off)")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=f"MPSParams field on {subject}")
+    parser.add_argument("--device", default="cpu", help="Warp device (cpu, cuda:0)")
+    parser.add_argument(
+        "--wall-limit", type=float, default=0.0, help=f"[s] of wall time, then {subject} stops (0: none)"
+    )
+    parser.add_argument("--pickle", default="", help="also save the run's histories and frames to this pickle")
+
+
+def run_changes(args: argparse.Namespace) -> dict:
+    """The MPSParams changes of add_run_options' --set items, with --surface-tension's sigma when it is on."""
+    changes = parse_param_options(args.set)
+    if args.surface_tension > 0.0:
+        changes["surface_tension"] = args.surface_tension
+    return changes
+
+
+def wall_time_stop(limit: float):
+    """A `stop` callable for the runs' loops: True once `limit` [s] of wall time have passed since this call; None
+    (never stop) for limit <= 0."""
+    if limit <= 0.0:
+        return None
+    start = time.time()
+    return lambda: time.time() - start > limit
+
+
 def parse_set_options(scene: str, items: list[str]) -> tuple[dict, dict]:
     """Split `--set KEY=VALUE` items into (MPSParams fields, scene options), typed; unknown keys refused."""
     param_types = _field_types(MPSParams)
