@@ -153,6 +153,22 @@ def test_capsule_bubble_starts_at_the_set_breathing_excess(settled_tank):
         with_bubbles(scene, p, [((0.04, 0.05), r, -0.01)])
 
 
+def test_rise_run_reads_the_nose_excess_over_the_hydrostatic_pressure():
+    # rise_run's nose_excess is p_b - (p_0 + rho g (depth - nose)). The bubble starts at the hydrostatic pressure of
+    # its centre (with_bubbles), so at the first steps it is rho g (nose - centre): 56.4 Pa for a nose 6 mm above the
+    # centre (the raster's top face); to within rho g l0 / 2 = 9.4 Pa, where the settled surface lies against the
+    # depth used (measured 55.5-55.6 Pa). In a steady rise it would be rho U^2 / 2 (tools/bubble_rise.py).
+    from warp_mps.bubbles import rise_run
+
+    run = rise_run(
+        spacing=0.002, radius=0.006, width=0.04, depth=0.05, height=0.02, settle=0.05, end_time=0.003,
+        time_step_max=8e-4,
+    )  # fmt: skip
+    expected = run["density"] * 9.81 * (run["nose_height"] - 0.02)
+    assert run["steps"] >= 3
+    assert np.all(np.abs(run["nose_excess"] - expected) < run["density"] * 9.81 * 0.001)
+
+
 def test_vapour_mass_is_conserved_as_bubbles_rise_split_and_vent(settled_tank):
     # Two bubbles (R = 7 mm) 15 mm under the surface rise, split (particle noise) and open into the atmosphere
     # (measured: half the vapour vented by 53 ms, 92 % by 67 ms). The vapour is carried by overlap, so sum m_v +

@@ -67,13 +67,16 @@ if args.pickle:
         pickle.dump(dict(args=vars(args), run=run), f)
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps")
 t, y, u, rn = run["times"], run["centroid"][:, 1], run["velocity"], run["nose_radius"]
-print("   t [s]   y_c [mm]   U [m/s]   R_nose [mm]   0.5 sqrt(g R_nose)   V_b / V_0   bubbles   V_2 / V_b")
+print(
+    "   t [s]   y_c [mm]   U [m/s]   R_nose [mm]   0.5 sqrt(g R_nose)   V_b / V_0   bubbles   V_2 / V_b"
+    "   p_b - p_h(nose) [Pa]"
+)
 for i in range(0, len(t), max(1, len(t) // 25)):
     ref = 0.5 * np.sqrt(9.81 * rn[i]) if np.isfinite(rn[i]) else np.nan
     print(
         f"  {t[i]:6.3f}   {y[i] * 1e3:7.2f}   {u[i]:7.4f}   {rn[i] * 1e3:8.2f}   {ref:10.4f}   "
         f"{run['volume'][i] / run['volume'][0]:8.3f}   {run['count'][i]:7d}   "
-        f"{run['second_volume'][i] / run['volume'][i]:7.3f}"
+        f"{run['second_volume'][i] / run['volume'][i]:7.3f}   {run['nose_excess'][i]:12.1f}"
     )
 w = run["window"]
 if w.any():
@@ -85,6 +88,12 @@ if w.any():
         f" 0.5 sqrt(g R_nose) = {run['reference']:.4f} m/s:"
         f" U / reference = {run['rise_velocity'] / run['reference']:.3f};"
         f" V_b / V_0 {run['volume'][w].mean() / run['volume'][0]:.3f}"
+    )
+    # a steady rise's nose is a stagnation point: p_b over the hydrostatic pressure there is rho U^2 / 2
+    excess = run["nose_excess"][w]
+    print(
+        f"  p_b - p_h(nose) over the window: {excess.mean():.1f} Pa (std {excess.std():.1f});"
+        f" rho U^2 / 2 at the window's U: {0.5 * run['density'] * run['rise_velocity'] ** 2:.1f} Pa"
     )
 split = t[np.argmax(run["count"] > 1)] if (run["count"] > 1).any() else t[-1]
 early = (t >= 0.01) & (t <= min(0.04, split))

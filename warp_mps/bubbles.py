@@ -586,14 +586,16 @@ def rise_run(
     below ~0.5 (at l0 = 1 mm and 1 ms the settling run diverges).
 
     Returns histories (times, centroid, velocity = d y_c / dt by central differences of the largest bubble's
-    centroid, nose_radius, volume, count, second_volume = the second largest void's), the averaging window (the
-    second half of the time before the nose comes within 3 R of the surface or the second void exceeds major_split
-    of the largest), rise_velocity (mean) and reference = 0.5 sqrt(g R_nose) (R_nose the median) over it, steps,
-    and `frames` snapshots (time, positions, kinds). surface_tension [N/m] (and outermost_surface_rows,
-    MPSParams) switch engineer A's surface tension on for the rise (docs/boiling.md); `changes`: further MPSParams
-    fields for the rise (e.g. warp_mps.surface_tension.WATER_VISCOSITY_SETTINGS; issue 9, session 4).
-    settle_with_surface_tension: the settling run too uses the rise's parameters (issue 9, session 5: the pair
-    potential puts the cohesive tension T into the whole tank's pressure, which then settles before the bubble).
+    centroid, nose_radius, nose_height (of the void's top), nose_excess = p_b - the still tank's hydrostatic
+    pressure at the nose [Pa] (with density, rho [kg/m^3], to read it against rho U^2 / 2), volume, count,
+    second_volume = the second largest void's), the averaging window (the second half of the time before the nose
+    comes within 3 R of the surface or the second void exceeds major_split of the largest), rise_velocity (mean) and
+    reference = 0.5 sqrt(g R_nose) (R_nose the median) over it, steps, and `frames` snapshots (time, positions,
+    kinds). surface_tension [N/m] (and outermost_surface_rows, MPSParams) switch engineer A's surface tension on for
+    the rise (docs/boiling.md); `changes`: further MPSParams fields for the rise (e.g.
+    warp_mps.surface_tension.WATER_VISCOSITY_SETTINGS; issue 9, session 4). settle_with_surface_tension: the
+    settling run too uses the rise's parameters (issue 9, session 5: the pair potential puts the cohesive tension T
+    into the whole tank's pressure, which then settles before the bubble).
     stop: a callable polled after each step of the rise; True ends it there (a wall-time budget)."""
     from .solver import MPSSolver
 
@@ -606,13 +608,23 @@ def rise_run(
     solver = MPSSolver(scene, p, device=device)
     cell = p.bubble_cell_ratio * spacing
     track = _follow_largest_bubble(
-        solver, end_time, frames, stop, lambda big: (big.centroid[:2].copy(), nose_radius(big.cells, cell))
+        solver,
+        end_time,
+        frames,
+        stop,
+        lambda big: (big.centroid[:2].copy(), nose_radius(big.cells, cell), nose_height(big.cells, cell), big.pressure),
     )
     times, volume, count, second, snaps, steps = (
         track[k] for k in ("times", "volume", "count", "second", "snaps", "steps")
     )
     centroid = np.array([m[0] for m in track["measures"]]).reshape(-1, 2)
     nose = np.array([m[1] for m in track["measures"]])
+    nose_top = np.array([m[2] for m in track["measures"]])
+    # p_b over the still tank's hydrostatic pressure at the nose: in a steady rise the nose is a stagnation point,
+    # so this is rho U^2 / 2 (plus the nose's sigma kappa) (issue 9, session 14)
+    nose_excess = np.array([m[3] for m in track["measures"]]) - (
+        p.ambient_pressure + p.density * p.gravity * np.maximum(depth - nose_top, 0.0)
+    )
     velocity = np.gradient(centroid[:, 1], times) if len(times) > 2 else np.zeros(len(times))
     # the rise before the nose nears the surface (3 R) or the bubble splits: into voids of which the second is more
     # than `major_split` of the largest (a shed satellite of a few particles' size does not end the main bubble's rise)
@@ -628,6 +640,9 @@ def rise_run(
         "centroid": centroid,
         "velocity": velocity,
         "nose_radius": nose,
+        "nose_height": nose_top,
+        "nose_excess": nose_excess,
+        "density": p.density,
         "volume": volume,
         "count": count,
         "second_volume": second,
