@@ -1,0 +1,81 @@
+"""Issue 9, item 5: the free streamline along a rising bubble's roof. In the bubble's frame a steady flow past a
+uniform p_b gives q^2 = 2 g z on the roof, q the liquid's speed relative to the bubble and z the depth below the nose
+(Bernoulli from the nose's stagnation point). Builds warp_mps.bubbles.rise_run's scene (tank settled with the rise's
+parameters) and at each of --times fits q^2 = a 2 g z over the roof's free-surface particles (within 1.5 l0 of the
+void, above its centroid, z between l0 and R_0), with U from the centroid over the 2 ms before.
+
+    PYTHONPATH=$PWD python tools/rise_roof_flow.py --surface-tension 0.0589 --set velocity_filter=0.1 \
+        [--set potential_share=0.3]
+"""
+
+import argparse
+import time
+
+import numpy as np
+import warp as wp
+from scipy.spatial import cKDTree
+
+from warp_mps.bubbles import nose_height, rise_tank, settled, with_bubbles
+from warp_mps.cli import add_run_options, run_changes
+from warp_mps.solver import MPSSolver
+
+wp.config.log_level = wp.LOG_WARNING
+
+parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+parser.add_argument("--spacing", type=float, default=0.00125, help="l0 [m]")
+parser.add_argument("--radius", type=float, default=0.01, help="R_0 [m]")
+parser.add_argument("--width", type=float, default=0.08, help="tank width [m] (tools/bubble_rise.py's)")
+parser.add_argument("--depth", type=float, default=0.15, help="water depth [m]")
+parser.add_argument("--height", type=float, default=0.03, help="bubble centre above the bed [m]")
+parser.add_argument("--time-step-max", type=float, default=5e-4, help="[s]")
+parser.add_argument("--times", default="0.06,0.08,0.10,0.12,0.14,0.16,0.18,0.20", help="[s], comma-separated")
+add_run_options(parser, "the rise")
+args = parser.parse_args()
+try:
+    times = sorted(float(v) for v in args.times.split(","))
+except ValueError:
+    parser.error(f"--times {args.times!r}: expected comma-separated numbers")
+if times[0] < 0.004:
+    parser.error(f"--times: the first must be >= 4 ms (U is read over the 2 ms before), not {times[0]!r}")
+
+scene, p = rise_tank(args.spacing, width=args.width, depth=args.depth, time_step_max=args.time_step_max)
+p = p.replace(**run_changes(args))
+scene = settled(scene, p, duration=0.2, device=args.device)
+scene = with_bubbles(scene, p, [((0.5 * args.width, args.height), args.radius)], surface_level=args.depth)
+solver = MPSSolver(scene, p, device=args.device)
+cell, g, l0 = p.bubble_cell_ratio * args.spacing, p.gravity, args.spacing
+t0 = time.time()
+fits = []
+for target in times:
+    solver.advance_to(target - 0.002)
+    if not solver.bubbles.bubbles:
+        print(f"t {solver.time:.3f} s: no bubble left")
+        break
+    y_before, t_before = max(solver.bubbles.bubbles.values(), key=lambda b: b.volume).centroid[1], solver.time
+    solver.advance_to(target)
+    if not solver.bubbles.bubbles:
+        print(f"t {solver.time:.3f} s: no bubble left")
+        break
+    big = max(solver.bubbles.bubbles.values(), key=lambda b: b.volume)
+    rise = (big.centroid[1] - y_before) / (solver.time - t_before)
+    snap = solver.snapshot()
+    x, v = snap["positions"][:, :2], snap["velocities"][:, :2]
+    surface = (snap["kinds"] == 0) & (snap["free_surface"] != 0)
+    near = cKDTree((big.cells[:, :2] + 0.5) * cell).query(x, distance_upper_bound=1.5 * l0)[0] < np.inf
+    nose = nose_height(big.cells, cell)
+    z = nose - x[:, 1]
+    roof = surface & near & (x[:, 1] > big.centroid[1]) & (z > l0) & (z < args.radius)
+    q2 = ((v[roof] - np.array([0.0, rise])) ** 2).sum(axis=1)
+    head = 2.0 * g * z[roof]
+    a = float((q2 * head).sum() / (head**2).sum()) if roof.sum() > 3 else float("nan")
+    fits.append(a)
+    print(
+        f"t {solver.time:.3f} s: U {rise:.3f} m/s, nose {nose * 1e3:.1f} mm, {int(roof.sum())} roof particles: "
+        f"q^2 = a 2 g z fitted a = {a:.3f} (median q^2 / 2 g z {np.median(q2 / head):.3f}); "
+        f"V_b / pi R_0^2 {big.volume / (np.pi * args.radius**2):.2f}; {time.time() - t0:.0f} s",
+        flush=True,
+    )
+fits = np.array(fits)
+fits = fits[np.isfinite(fits)]
+if fits.size:
+    print(f"a over {fits.size} times: mean {fits.mean():.3f}, range {fits.min():.3f}-{fits.max():.3f} (steady: 1)")
