@@ -159,7 +159,8 @@ def test_param_options_of_the_tools_are_typed_and_refuse_scene_keys():
 
 def test_run_options_of_the_bubble_tools():
     # tools/bubble_rise.py, taylor_bubble.py and rayleigh_taylor.py: --surface-tension joins the --set changes when
-    # on; the wall-time stop fires only after its limit, and never with none
+    # on; comma-separated lists are typed (roof_ensemble, rise_roof_flow); the wall-time stop fires only after its
+    # limit, and never with none
     import argparse
     import time
 
@@ -172,6 +173,12 @@ def test_run_options_of_the_bubble_tools():
     assert run_changes(parser.parse_args([])) == {}
     with pytest.raises(ParameterError, match="unknown key"):
         run_changes(parser.parse_args(["--set", "tank_width=1"]))
+    from warp_mps.cli import comma_floats
+
+    assert comma_floats("0.2, 0.3,") == [0.2, 0.3]
+    for bad in ("x", ""):
+        with pytest.raises(argparse.ArgumentTypeError):
+            comma_floats(bad)
     assert wall_time_stop(0.0) is None
     stop = wall_time_stop(0.05)
     assert not stop()

@@ -15,9 +15,8 @@ import numpy as np
 import warp as wp
 from scipy.spatial import cKDTree
 
-from warp_mps.bubbles import nose_height, rise_tank, settled, with_bubbles
-from warp_mps.cli import add_run_options, run_changes
-from warp_mps.solver import MPSSolver
+from warp_mps.bubbles import nose_height, rise_solver
+from warp_mps.cli import add_run_options, comma_floats, run_changes
 
 wp.config.log_level = wp.LOG_WARNING
 
@@ -28,21 +27,28 @@ parser.add_argument("--width", type=float, default=0.08, help="tank width [m] (t
 parser.add_argument("--depth", type=float, default=0.15, help="water depth [m]")
 parser.add_argument("--height", type=float, default=0.03, help="bubble centre above the bed [m]")
 parser.add_argument("--time-step-max", type=float, default=5e-4, help="[s]")
-parser.add_argument("--times", default="0.06,0.08,0.10,0.12,0.14,0.16,0.18,0.20", help="[s], comma-separated")
+parser.add_argument(
+    "--times", type=comma_floats, default="0.06,0.08,0.10,0.12,0.14,0.16,0.18,0.20", help="[s], comma-separated"
+)
 add_run_options(parser, "the rise")
 args = parser.parse_args()
-try:
-    times = sorted(float(v) for v in args.times.split(","))
-except ValueError:
-    parser.error(f"--times {args.times!r}: expected comma-separated numbers")
+times = sorted(args.times)
 if times[0] < 0.004:
     parser.error(f"--times: the first must be >= 4 ms (U is read over the 2 ms before), not {times[0]!r}")
 
-scene, p = rise_tank(args.spacing, width=args.width, depth=args.depth, time_step_max=args.time_step_max)
-p = p.replace(**run_changes(args))
-scene = settled(scene, p, duration=0.2, device=args.device)
-scene = with_bubbles(scene, p, [((0.5 * args.width, args.height), args.radius)], surface_level=args.depth)
-solver = MPSSolver(scene, p, device=args.device)
+solver = rise_solver(
+    spacing=args.spacing,
+    radius=args.radius,
+    width=args.width,
+    depth=args.depth,
+    height=args.height,
+    settle=0.2,
+    time_step_max=args.time_step_max,
+    device=args.device,
+    changes=run_changes(args),
+    settle_with_changes=True,
+)
+p = solver.params
 cell, g, l0 = p.bubble_cell_ratio * args.spacing, p.gravity, args.spacing
 t0 = time.time()
 fits = []

@@ -20,25 +20,15 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import warp as wp  # noqa: E402
 
-from warp_mps.cli import add_run_options, run_changes  # noqa: E402
+from warp_mps.cli import add_run_options, comma_floats, run_changes  # noqa: E402
 from warp_mps.rayleigh_taylor import roof_run  # noqa: E402
 
 wp.config.log_level = wp.LOG_WARNING
 
 
-def floats(text: str) -> list[float]:
-    try:
-        values = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError as e:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected comma-separated numbers") from e
-    if not values:
-        raise argparse.ArgumentTypeError(f"{text!r}: expected at least one number")
-    return values
-
-
 parser = argparse.ArgumentParser(formatter_class=argparse.ArgumentDefaultsHelpFormatter)
-parser.add_argument("--shares", type=floats, default=[0.3], help="potential_share values, comma-separated")
-parser.add_argument("--amplitudes", type=floats, default=[2.5e-4], help="a_0 values [m], comma-separated")
+parser.add_argument("--shares", type=comma_floats, default=[0.3], help="potential_share values, comma-separated")
+parser.add_argument("--amplitudes", type=comma_floats, default=[2.5e-4], help="a_0 values [m], comma-separated")
 parser.add_argument("--spacing", type=float, default=2.5e-4, help="l0 [m]")
 parser.add_argument("--width", type=float, default=0.006, help="W [m]")
 parser.add_argument("--depth", type=float, default=0.006, help="H [m]")

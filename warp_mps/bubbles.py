@@ -561,6 +561,32 @@ def rise_tank(spacing: float, *, width: float, depth: float, time_step_max: floa
     return build_scene("still_water", p, water_depth=depth, tank_width=width, tank_height=depth + 0.05), p
 
 
+def rise_solver(
+    *,
+    spacing: float,
+    radius: float,
+    width: float,
+    depth: float,
+    height: float,
+    settle: float,
+    time_step_max: float,
+    device="cpu",
+    changes: dict | None = None,
+    settle_with_changes: bool = False,
+):
+    """The MPSSolver of rise_run's scene, ready for the rise: rise_tank's still tank (width x depth [m], l0 =
+    spacing, steps capped at time_step_max [s]) settled for `settle` [s], then a bubble of `radius` [m] cut in
+    `height` above the bed at the hydrostatic pressure of its centre. `changes`: MPSParams fields of the rise; the
+    settling run uses them too with settle_with_changes (rise_run, tools/rise_roof_flow.py)."""
+    from .solver import MPSSolver
+
+    scene, p = rise_tank(spacing, width=width, depth=depth, time_step_max=time_step_max)
+    rise = p.replace(**(changes or {}))
+    scene = settled(scene, rise if settle_with_changes else p, duration=settle, device=device)
+    scene = with_bubbles(scene, rise, [((0.5 * width, height), radius)], surface_level=depth)
+    return MPSSolver(scene, rise, device=device)
+
+
 def rise_run(
     *,
     spacing: float = 0.001,
@@ -597,15 +623,21 @@ def rise_run(
     settling run too uses the rise's parameters (issue 9, session 5: the pair potential puts the cohesive tension T
     into the whole tank's pressure, which then settles before the bubble).
     stop: a callable polled after each step of the rise; True ends it there (a wall-time budget)."""
-    from .solver import MPSSolver
-
-    scene, p = rise_tank(spacing, width=width, depth=depth, time_step_max=time_step_max)
     # issue 9 (engineer A): surface tension on the rise only (the settling run is the same either way)
-    rise = p.replace(surface_tension=surface_tension, outermost_surface_rows=outermost_surface_rows, **(changes or {}))
-    scene = settled(scene, rise if settle_with_surface_tension else p, duration=settle, device=device)
-    p = rise
-    scene = with_bubbles(scene, p, [((0.5 * width, height), radius)], surface_level=depth)
-    solver = MPSSolver(scene, p, device=device)
+    rise = {"surface_tension": surface_tension, "outermost_surface_rows": outermost_surface_rows, **(changes or {})}
+    solver = rise_solver(
+        spacing=spacing,
+        radius=radius,
+        width=width,
+        depth=depth,
+        height=height,
+        settle=settle,
+        time_step_max=time_step_max,
+        device=device,
+        changes=rise,
+        settle_with_changes=settle_with_surface_tension,
+    )
+    p = solver.params
     cell = p.bubble_cell_ratio * spacing
     track = _follow_largest_bubble(
         solver,

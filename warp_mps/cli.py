@@ -88,6 +88,17 @@ def run_changes(args: argparse.Namespace) -> dict:
     return changes
 
 
+def comma_floats(text: str) -> list[float]:
+    """An argparse `type`: "a,b,c" as a list of floats, at least one (tools/roof_ensemble.py, rise_roof_flow.py)."""
+    try:
+        values = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected comma-separated numbers") from e
+    if not values:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected at least one number")
+    return values
+
+
 def wall_time_stop(limit: float):
     """A `stop` callable for the runs' loops: True once `limit` [s] of wall time have passed since this call; None
     (never stop) for limit <= 0."""
