@@ -63,9 +63,12 @@ if args.pickle:
         pickle.dump(dict(args=vars(args), run=run), f)
 t, a, theory = run["times"], run["mode"], run["theory"]
 n2 = run["n2"][0]
-kind = f"grows at n = {np.sqrt(n2):.2f} / s" if n2 > 0 else f"oscillates at {np.sqrt(-n2):.2f} / s"
 if n2 == 0.0:
     kind = "is neutral (no gravity, no surface tension)"
+elif n2 > 0.0:
+    kind = f"grows at n = {np.sqrt(n2):.2f} / s"
+else:
+    kind = f"oscillates at {np.sqrt(-n2):.2f} / s"
 ended = {"end_time": "", "filled": " (the liquid closed the void)", "stopped": " (the wall-time limit)"}[run["ended"]]
 print(f"wall time {time.time() - t0:.0f} s, {run['steps']} steps to t = {t[-1]:.4f} s{ended}, "
       f"W / l0 = {args.width / args.spacing:.0f}; linear theory: the first mode {kind}")  # fmt: skip
